@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.25)
+project(bins VERSION 0.1.0 LANGUAGES C CXX)
+
+# BINS angular-rate firmware: HAL-free core (firmware/), HAL interfaces and
+# Linux backends (hal/), simulated backend and simulators (sim_hal/), tests.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(BINS_BUILD_TESTS "Build the unit and integration tests" ON)
+option(BINS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(BINS_BUILD_SIM "Build the simulated backend and its programs" ON)
+option(BINS_BUILD_LINUX_HAL "Build the Linux backends (SocketCAN, libgpiod)" ON)
+option(BINS_SANITIZE "Build with ASan+UBSan" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+
+add_library(bins_tomlpp INTERFACE)
+target_include_directories(bins_tomlpp SYSTEM INTERFACE ${TOMLPP_INCLUDE_DIR})
+target_compile_definitions(bins_tomlpp INTERFACE TOML_EXCEPTIONS=0 TOML_HEADER_ONLY=1)
+add_library(bins_cli11 INTERFACE)
+target_include_directories(bins_cli11 SYSTEM INTERFACE ${CLI11_INCLUDE_DIR})
+
+# Project-wide warnings; firmware/ adds -Wconversion -Wdouble-promotion.
+add_library(bins_warnings INTERFACE)
+target_compile_options(bins_warnings INTERFACE -Wall -Wextra -Werror
+  $<$<STREQUAL:${CMAKE_SYSTEM_PROCESSOR},arm>:-Wno-psabi>)
+add_library(bins_strict INTERFACE)
+target_link_libraries(bins_strict INTERFACE bins_warnings)
+target_compile_options(bins_strict INTERFACE -Wconversion -Wdouble-promotion -Wshadow)
+
+# Eigen must never allocate on the flight path; EIGEN_RUNTIME_NO_MALLOC lets the
+# allocation test turn any Eigen heap use into an assertion. Defined for every
+# translation unit so the ODR holds.
+add_compile_definitions(EIGEN_RUNTIME_NO_MALLOC EIGEN_MPL2_ONLY)
+
+if(BINS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(BINS_BUILD_TESTS)
+  enable_testing()
+endif()
+
+add_subdirectory(firmware)
+add_subdirectory(hal)
+if(BINS_BUILD_SIM)
+  add_subdirectory(sim_hal)
+endif()
+if(BINS_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

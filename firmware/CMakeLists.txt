@@ -1,0 +1,16 @@
+# HAL-free core. Each module is a static library with its own CMakeLists.txt;
+# all compile with -Wconversion -Wdouble-promotion, no exceptions, no RTTI.
+add_library(bins_fw_options INTERFACE)
+target_include_directories(bins_fw_options INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(bins_fw_options INTERFACE bins_strict Eigen3::Eigen)
+
+add_library(bins_fw_flight_path INTERFACE)   # flight-path code: no exceptions/RTTI
+target_compile_options(bins_fw_flight_path INTERFACE -fno-exceptions -fno-rtti)
+
+foreach(module core estimation executive protocol visibility config)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+
+install(FILES config/default.toml DESTINATION share/bins OPTIONAL)

@@ -1,0 +1,111 @@
+#include <cmath>
+
+#include "load_sections.hpp"
+
+namespace bins::config {
+
+void load_filter_sections(TableReader& root, Params& p) {
+  TableReader f = root.sub("filter");
+  f.enumeration("kind", p.filter.kind, {"paper", "flight", "flight-agnostic"});
+  {
+    TableReader t = f.sub("paper");
+    PaperFilterParams& q = p.filter.paper;
+    t.number("process_noise_dps2", q.process_noise_dps2, 0.0, 1.0);
+    t.positive("measurement_noise_dps2", q.measurement_noise_dps2, 100.0);
+    t.positive("initial_variance_dps2", q.initial_variance_dps2, 100.0);
+    t.vec3("initial_rate_dps", q.initial_rate_dps, -300.0, 300.0);
+    t.enumeration("measurement_matrix", q.measurement_matrix, {"identity", "calibrated"});
+    t.boolean("restart_at_stage", q.restart_at_stage);
+    t.finish();
+  }
+  {
+    TableReader t = f.sub("flight");
+    FlightFilterParams& q = p.filter.flight;
+    t.positive("measurement_noise_dps2", q.measurement_noise_dps2, 100.0);
+    t.positive("bias_sigma_dps", q.bias_sigma_dps, 10.0);
+    t.number("rate_process_noise_dps2", q.rate_process_noise_dps2, 0.0, 1.0);
+    t.number("gate_chi2", q.gate_chi2, 1.0, 1e6);
+    t.number("scale_factor_sigma", q.scale_factor_sigma, 0.0, 0.5);
+    t.number("misalignment_sigma_rad", q.misalignment_sigma_rad, 0.0, 0.5);
+    t.number("step_threshold", q.step_threshold, 1.0, 1e6);
+    t.finish();
+  }
+  f.finish();
+
+  TableReader c = root.sub("calibration");
+  c.mat3("matrix", p.calibration.matrix, -2.0, 2.0);
+  c.vec3("bias_dps", p.calibration.bias_dps, -10.0, 10.0);
+  if (!c.failed() && std::abs(p.calibration.matrix.determinant()) < 0.5) {
+    c.fail("matrix", "is (near) singular: |det| must be >= 0.5");
+  }
+  c.finish();
+}
+
+void load_program_section(TableReader& root, Params& p) {
+  if (!root.has("program")) return;
+  TableReader t = root.sub("program");
+  FlightProgram prog;
+  t.table_array("stage", FlightProgram::kMaxStages, [&](TableReader& s, std::size_t i) {
+    ProgramStage st;
+    s.number("start_s", st.start_s, 0.0, 1e6);
+    s.vec3("rate_dps", st.rate_dps, -300.0, 300.0);
+    if (!s.has("start_s")) s.fail("start_s", "is required");
+    if (i > 0 && st.start_s <= prog.stages[i - 1].start_s) {
+      s.fail("start_s", "must be greater than the previous stage's start_s");
+    }
+    prog.stages[i] = st;
+    prog.num_stages = i + 1;
+  });
+  t.number("end_s", prog.end_s, 0.0, 1e6);
+  if (!t.failed()) {
+    if (prog.num_stages == 0) t.fail("stage", "at least one [[program.stage]] is required");
+    else if (prog.stages[0].start_s != 0.0) t.fail("stage", "the first stage must start at 0 s");
+    else if (!(prog.end_s > prog.stages[prog.num_stages - 1].start_s))
+      t.fail("end_s", "is required and must be after the last stage's start_s");
+  }
+  t.finish();
+  if (!t.failed()) p.program = prog;
+}
+
+void load_executive_section(TableReader& root, Params& p) {
+  TableReader t = root.sub("executive");
+  ExecutiveParams& e = p.executive;
+  t.number("period_s", e.period_s, 0.001, 1.0);
+  t.integer("max_samples_per_tick", e.max_samples_per_tick, 1, 64);
+  t.integer("max_commands_per_tick", e.max_commands_per_tick, 1, 64);
+  t.integer("silence_limit_samples", e.silence_limit_samples, 1, 10000);
+  t.integer("reject_limit_samples", e.reject_limit_samples, 1, 10000);
+  t.integer("recover_good_samples", e.recover_good_samples, 1, 10000);
+  t.number("max_abs_rate_dps", e.max_abs_rate_dps, 1.0, 10000.0);
+  t.number("liftoff_time_s", e.liftoff_time_s, -1.0, 1e6);
+  t.boolean("liftoff_from_discrete", e.liftoff_from_discrete);
+  t.boolean("liftoff_from_command", e.liftoff_from_command);
+  t.number("warn_interval_s", e.warn_interval_s, 0.0, 3600.0);
+  t.finish();
+}
+
+void load_sim_section(TableReader& root, Params& p) {
+  TableReader t = root.sub("sim");
+  SimParams& s = p.sim;
+  t.number("pad_s", s.pad_s, 0.0, 86400.0);
+  t.integer64("seed", s.seed);
+  t.number("duration_s", s.duration_s, 0.0, 1e6);
+  t.vec3("earth_rate_dps", s.earth_rate_dps, -1.0, 1.0);
+  {
+    TableReader m = t.sub("error_model");
+    SimErrorModelParams& e = s.error_model;
+    m.number("scale_factor_sigma", e.scale_factor_sigma, 0.0, 0.5);
+    m.number("misalignment_sigma_deg", e.misalignment_sigma_deg, 0.0, 10.0);
+    m.enumeration("misalignment_units", e.misalignment_units, {"radians", "degrees-as-number"});
+    m.number("bias_sigma_dps", e.bias_sigma_dps, 0.0, 10.0);
+    m.number("random_drift_deg_per_sqrt_h", e.random_drift_deg_per_sqrt_h, 0.0, 1000.0);
+    m.enumeration("drift_time_origin", e.drift_time_origin, {"power-on", "stage-start", "liftoff"});
+    m.number("noise_sigma_dps", e.noise_sigma_dps, 0.0, 100.0);
+    m.number("truth_process_noise_dps2", e.truth_process_noise_dps2, 0.0, 1.0);
+    m.boolean("truncate_at_3sigma", e.truncate_at_3sigma);
+    m.finish();
+  }
+  t.finish();
+}
+
+}  // namespace bins::config

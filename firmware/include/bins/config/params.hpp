@@ -1,0 +1,47 @@
+#pragma once
+// All run-time parameters of the firmware in one struct, loaded once at init
+// from a TOML file (see config_loader.hpp and firmware/config/default.toml).
+// Units are in the names; ranges are checked at load. Module-specific blocks
+// live in their module's header so each module owns its parameters.
+#include <array>
+#include <cstdint>
+
+#include "bins/core/types.hpp"
+#include "bins/estimation/filter_params.hpp"
+#include "bins/estimation/flight_program.hpp"
+
+namespace bins {
+
+struct ExecutiveParams {
+  double period_s = 0.04;               // loop period (25 Hz)
+  std::uint32_t max_samples_per_tick = 8;   // bound on the per-tick drain
+  std::uint32_t max_commands_per_tick = 4;
+  std::uint32_t silence_limit_samples = 5;  // missed samples -> DEGRADED
+  std::uint32_t reject_limit_samples = 10;  // consecutive rejections -> DEGRADED
+  std::uint32_t recover_good_samples = 3;   // good samples to leave DEGRADED
+  double max_abs_rate_dps = 300.0;      // samples beyond this are invalid (sensor range)
+  double liftoff_time_s = -1.0;         // >= 0: time-based lift-off trigger (from start)
+  bool liftoff_from_discrete = true;    // lift-off discrete input is honoured
+  bool liftoff_from_command = true;     // lift-off CAN command is honoured
+  double warn_interval_s = 1.0;         // throttle: at most one warning per class per interval
+};
+
+// Sim HAL settings: the truth and gyro error model of the paper (eq. 3-4,
+// Table 2). Owned by sim_hal but kept here so one TOML file configures a run.
+struct SimParams {
+  double pad_s = 60.0;                  // pad phase before lift-off
+  std::uint64_t seed = 1;
+  double duration_s = 0.0;              // 0: pad + program end
+  Vec3 earth_rate_dps = Vec3::Zero();   // true rate on the pad
+  SimErrorModelParams error_model{};    // estimation/filter_params.hpp
+};
+
+struct Params {
+  FilterParams filter{};
+  FlightProgram program = FlightProgram::paper2012();
+  GyroCalibration calibration{};
+  ExecutiveParams executive{};
+  SimParams sim{};
+};
+
+}  // namespace bins

@@ -1,0 +1,72 @@
+#pragma once
+// Common interface of the angular-rate filters (paper, flight, flight-agnostic).
+//
+// Contract:
+//  - step() is one predict followed by one update with the given sample (paper
+//    eq. 1-5 order); a sample that is rejected (non-finite, gated) leaves the
+//    state predicted only. step() with has_measurement=false is predict only.
+//  - Units: deg/s for rates, s for time. Frames: instrument axes.
+//  - No heap, no exceptions, bounded work. Objects are created at init.
+#include <cstdint>
+
+#include "bins/core/types.hpp"
+
+namespace bins {
+
+enum class FilterKind : std::uint8_t { kPaper = 0, kFlight = 1, kFlightAgnostic = 2 };
+
+constexpr const char* to_string(FilterKind k) {
+  switch (k) {
+    case FilterKind::kPaper: return "paper";
+    case FilterKind::kFlight: return "flight";
+    case FilterKind::kFlightAgnostic: return "flight-agnostic";
+  }
+  return "?";
+}
+
+struct FilterInput {
+  double t_s = 0.0;            // sample time since power-on (first sample = 0-ish), s
+  double flight_time_s = 0.0;  // time from lift-off, s; meaningful only if in_flight
+  bool in_flight = false;      // lift-off has happened
+  bool has_measurement = true;
+  Vec3 z_dps = Vec3::Zero();   // measured rate (raw; calibration is the filter's job)
+};
+
+enum class StepResult : std::uint8_t {
+  kAccepted = 0,
+  kRejectedInvalid = 1,  // non-finite or out-of-range input
+  kRejectedGate = 2,     // chi-square innovation gate
+  kPredictOnly = 3,      // no measurement given
+};
+
+struct FilterCounters {
+  std::uint64_t steps = 0;
+  std::uint64_t accepted = 0;
+  std::uint64_t rejected_invalid = 0;
+  std::uint64_t rejected_gate = 0;
+  std::uint64_t reopenings = 0;         // covariance re-opened (stage restart / step detected)
+  std::uint64_t covariance_repairs = 0; // symmetrisation/bounding/factorisation fixes
+  std::uint64_t steps_detected = 0;     // agnostic: detected rate steps
+};
+
+class RateFilter {
+ public:
+  virtual ~RateFilter() = default;
+  virtual FilterKind kind() const = 0;
+  // Back to the initial state (power-on). Counters are kept.
+  virtual void reset() = 0;
+  // Lift-off seen (flight time 0 at the given power-on time).
+  virtual void on_liftoff(double t_s) = 0;
+  virtual StepResult step(const FilterInput& in) = 0;
+  // Estimated rate and its published covariance (consider terms included).
+  virtual Vec3 rate_dps() const = 0;
+  virtual Mat3 rate_covariance_dps2() const = 0;
+  Vec3 sigma_dps() const { return rate_covariance_dps2().diagonal().cwiseMax(0.0).cwiseSqrt(); }
+  // True when the pad alignment has converged (flight filters); paper: always.
+  virtual bool aligned() const = 0;
+  // True if the last step re-opened the covariance (restart / step detection).
+  virtual bool reopened_last_step() const = 0;
+  virtual const FilterCounters& counters() const = 0;
+};
+
+}  // namespace bins

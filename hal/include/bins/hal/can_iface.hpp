@@ -1,0 +1,48 @@
+#pragma once
+// Raw CAN frame interface (classic CAN, 11/29-bit ids). The SocketCAN backend
+// and the sim bus both implement it, so the protocol layer above (codec,
+// gyro input, estimate output) is the same code on the bench and in sim.
+#include <array>
+#include <cstdint>
+
+#include "bins/hal/status.hpp"
+
+namespace bins::hal {
+
+struct CanFrame {
+  std::uint32_t id = 0;       // 11-bit or 29-bit identifier (no flag bits)
+  bool extended = false;      // 29-bit id
+  bool error = false;         // error frame (class bits in id, details in data)
+  std::uint8_t dlc = 0;       // 0..8
+  std::array<std::uint8_t, 8> data{};
+  MonoNs t_ns = 0;            // receive timestamp (kernel if available), Clock base
+};
+
+struct CanCounters {
+  std::uint64_t rx_frames = 0;
+  std::uint64_t tx_frames = 0;
+  std::uint64_t rx_dropped = 0;     // SO_RXQ_OVFL delta
+  std::uint64_t rx_filtered = 0;    // rejected by the user-space id filter
+  std::uint64_t tx_full = 0;        // ENOBUFS/EAGAIN
+  std::uint64_t down_events = 0;    // ENETDOWN seen
+  std::uint64_t reopens = 0;        // ENODEV -> reopen + rebind
+  std::uint64_t error_frames = 0;
+  std::uint64_t bus_off = 0;
+  std::uint64_t error_passive = 0;
+  std::uint64_t controller_problems = 0;
+  std::uint64_t io_errors = 0;
+  int last_errno = 0;
+};
+
+class CanIface {
+ public:
+  virtual ~CanIface() = default;
+  // kOk with one frame, kEmpty when none waiting; kDown/kNoDevice while the
+  // interface is gone (recovery is attempted inside later calls). Never blocks.
+  virtual Status receive(CanFrame& out) = 0;
+  // Queues one frame; kTxFull when the queue is full (dropped, counted). Never blocks.
+  virtual Status send(const CanFrame& frame) = 0;
+  virtual const CanCounters& counters() const = 0;
+};
+
+}  // namespace bins::hal
