@@ -2,7 +2,7 @@
 # all compile with -Wconversion -Wdouble-promotion, no exceptions, no RTTI.
 add_library(bins_fw_options INTERFACE)
 target_include_directories(bins_fw_options INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(bins_fw_options INTERFACE bins_strict Eigen3::Eigen)
+target_link_libraries(bins_fw_options INTERFACE bins_strict Eigen3::Eigen bins_hal_api)
 
 add_library(bins_fw_flight_path INTERFACE)   # flight-path code: no exceptions/RTTI
 target_compile_options(bins_fw_flight_path INTERFACE -fno-exceptions -fno-rtti)
