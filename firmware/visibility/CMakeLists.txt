@@ -1,5 +1,9 @@
 # Ground-station visibility: TLE parsing, SGP4/SDP4, frames, constellations,
 # schedule (fast and scan), flag source. HAL-free, no heap after init.
 add_library(bins_visibility STATIC
-  tle.cpp sgp4.cpp)
+  tle.cpp sgp4.cpp frames.cpp constellation.cpp schedule.cpp)
 target_link_libraries(bins_visibility PUBLIC bins_fw_options PRIVATE bins_fw_flight_path)
+
+add_executable(bins-visibility tools/bins_visibility.cpp)
+target_link_libraries(bins-visibility PRIVATE bins_visibility bins_fw_options bins_cli11)
+install(TARGETS bins-visibility RUNTIME DESTINATION bin)

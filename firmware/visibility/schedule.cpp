@@ -1,0 +1,629 @@
+#include "bins/visibility/schedule.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+namespace bins::visibility {
+
+namespace {
+constexpr double kEps = 2.220446049250313e-16;
+
+Vec3d cross(const Vec3d& a, const Vec3d& b) {
+  return Vec3d{a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+double dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+double norm(const Vec3d& a) { return std::sqrt(dot(a, a)); }
+
+// Brent's root finder on a bracket with f(a), f(b) of opposite sign (or zero).
+template <typename F>
+double brent_root(F&& f, double a, double b, double fa, double fb, double tol, bool& ok) {
+  ok = true;
+  double c = b, fc = fb, d = b - a, e = d;
+  for (int iter = 0; iter < 100; ++iter) {
+    if ((fb > 0.0 && fc > 0.0) || (fb < 0.0 && fc < 0.0)) {
+      c = a; fc = fa; e = d = b - a;
+    }
+    if (std::fabs(fc) < std::fabs(fb)) {
+      a = b; b = c; c = a; fa = fb; fb = fc; fc = fa;
+    }
+    const double tol1 = 2.0 * kEps * std::fabs(b) + 0.5 * tol;
+    const double xm = 0.5 * (c - b);
+    if (std::fabs(xm) <= tol1 || fb == 0.0) return b;
+    if (std::fabs(e) >= tol1 && std::fabs(fa) > std::fabs(fb)) {
+      double p, q;
+      const double s = fb / fa;
+      if (a == c) {
+        p = 2.0 * xm * s;
+        q = 1.0 - s;
+      } else {
+        const double qq = fa / fc, r = fb / fc;
+        p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
+        q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+      }
+      if (p > 0.0) q = -q;
+      p = std::fabs(p);
+      const double min1 = 3.0 * xm * q - std::fabs(tol1 * q);
+      const double min2 = std::fabs(e * q);
+      if (2.0 * p < std::min(min1, min2)) {
+        e = d;
+        d = p / q;
+      } else {
+        d = xm;
+        e = d;
+      }
+    } else {
+      d = xm;
+      e = d;
+    }
+    a = b;
+    fa = fb;
+    b += std::fabs(d) > tol1 ? d : std::copysign(tol1, xm);
+    if (!f(b, fb)) { ok = false; return b; }
+  }
+  return b;
+}
+
+// Brent's minimiser of -el on [a, b]; returns the best point found.
+template <typename F>
+void brent_max(F&& el, double a, double b, double tol, double& tmax, double& emax, bool& ok) {
+  constexpr double cgold = 0.3819660112501051;
+  ok = true;
+  double x = a + cgold * (b - a), w = x, v = x, fx = 0, d = 0, e = 0;
+  if (!el(x, fx)) { ok = false; return; }
+  fx = -fx;
+  double fw = fx, fv = fx;
+  for (int iter = 0; iter < 100; ++iter) {
+    const double xm = 0.5 * (a + b);
+    const double tol1 = tol + 2.0 * kEps * std::fabs(x), tol2 = 2.0 * tol1;
+    if (std::fabs(x - xm) <= tol2 - 0.5 * (b - a)) break;
+    if (std::fabs(e) > tol1) {
+      const double r = (x - w) * (fx - fv);
+      double q = (x - v) * (fx - fw);
+      double p = (x - v) * q - (x - w) * r;
+      q = 2.0 * (q - r);
+      if (q > 0.0) p = -p;
+      q = std::fabs(q);
+      const double etemp = e;
+      e = d;
+      if (std::fabs(p) >= std::fabs(0.5 * q * etemp) || p <= q * (a - x) || p >= q * (b - x)) {
+        e = x >= xm ? a - x : b - x;
+        d = cgold * e;
+      } else {
+        d = p / q;
+        const double u = x + d;
+        if (u - a < tol2 || b - u < tol2) d = std::copysign(tol1, xm - x);
+      }
+    } else {
+      e = x >= xm ? a - x : b - x;
+      d = cgold * e;
+    }
+    const double u = std::fabs(d) >= tol1 ? x + d : x + std::copysign(tol1, d);
+    double fu = 0;
+    if (!el(u, fu)) { ok = false; return; }
+    fu = -fu;
+    if (fu <= fx) {
+      if (u >= x) a = x; else b = x;
+      v = w; w = x; x = u;
+      fv = fw; fw = fx; fx = fu;
+    } else {
+      if (u < x) a = u; else b = u;
+      if (fu <= fw || w == x) {
+        v = w; w = u; fv = fw; fw = fu;
+      } else if (fu <= fv || v == x || v == w) {
+        v = u; fv = fu;
+      }
+    }
+  }
+  tmax = x;
+  emax = -fx;
+}
+}  // namespace
+
+const char* to_string(ScheduleStatus s) {
+  switch (s) {
+    case ScheduleStatus::kOk: return "ok";
+    case ScheduleStatus::kBadSpan: return "span must be finite, positive and at most 31 days";
+    case ScheduleStatus::kCapacity: return "capacity exceeded (windows dropped)";
+    case ScheduleStatus::kSgp4Error: return "a satellite failed to propagate inside the span";
+    case ScheduleStatus::kNoInput: return "no satellites or no stations (or more than 16 stations)";
+  }
+  return "?";
+}
+
+bool WindowList::push(const Window& w) {
+  if (n_ >= kMaxWindows) {
+    overflow_ = true;
+    return false;
+  }
+  w_[n_++] = w;
+  return true;
+}
+
+void WindowList::sort() {
+  std::sort(w_, w_ + n_, [](const Window& a, const Window& b) {
+    if (a.aos_s != b.aos_s) return a.aos_s < b.aos_s;
+    if (a.sat != b.sat) return a.sat < b.sat;
+    return a.station < b.station;
+  });
+}
+
+// ---------------------------------------------------------------------------
+// Per-pair window tracker: consumes samples in time order, refines crossings
+// and maxima through the scheduler's evaluator.
+struct Scheduler::Tracker {
+  Scheduler* s = nullptr;
+  std::size_t sat = 0, st = 0;
+  double mask = 0;      // rad
+  double lam_near = 0;  // hidden-peak check only when the satellite is this close
+  WindowList* out = nullptr;
+  bool have1 = false, have2 = false;
+  Sample p1, p2;
+  bool open = false;
+  Window w;
+  Sample best;
+  double best_prev_t = 0, best_next_t = 0;
+  bool best_is_last = false;
+  bool failed = false;
+  bool dropped = false;
+
+  bool f(double t, double& v) {
+    Sample x;
+    if (!s->eval(sat, st, t, x)) { failed = true; return false; }
+    v = x.el - mask;
+    return true;
+  }
+  bool el(double t, double& v) {
+    Sample x;
+    if (!s->eval(sat, st, t, x)) { failed = true; return false; }
+    v = x.el;
+    return true;
+  }
+  double root(double a, double b, double fa, double fb) {
+    ++s->counters_.root_refinements;
+    bool ok = true;
+    const double r = brent_root([this](double t, double& v) { return f(t, v); }, a, b, fa, fb, kRootTolS, ok);
+    return r;
+  }
+  void reset() {
+    have1 = have2 = false;
+    open = false;
+  }
+  void emit(double los, bool clipped) {
+    w.los_s = los;
+    w.los_clipped = clipped;
+    double lo = std::max(w.aos_s, best_prev_t), hi = std::min(los, best_is_last ? los : best_next_t);
+    double tm = best.t, em = best.el;
+    if (hi - lo > 2.0 * kMaxTolS) {
+      ++s->counters_.max_refinements;
+      double t2 = 0, e2 = -10;
+      bool ok = true;
+      brent_max([this](double t, double& v) { return el(t, v); }, lo, hi, kMaxTolS, t2, e2, ok);
+      if (ok && e2 > em) { tm = t2; em = e2; }
+    }
+    w.max_el_time_s = tm;
+    w.max_el_deg = em * kDegPerRad;
+    if (!out->push(w)) dropped = true;
+    open = false;
+  }
+  void start_window(double aos, bool clipped, const Sample& first, double prev_t) {
+    open = true;
+    w = Window{};
+    w.sat = static_cast<std::uint16_t>(sat);
+    w.station = static_cast<std::uint16_t>(st);
+    w.aos_s = aos;
+    w.aos_clipped = clipped;
+    best = first;
+    best_prev_t = prev_t;
+    best_is_last = true;
+  }
+  // `span_start`: the first sample of the whole span (clipping).
+  void feed(const Sample& x, bool at_span_start) {
+    if (failed) return;
+    if (!have1) {
+      if (x.el >= mask) start_window(x.t, at_span_start, x, x.t);
+      p1 = x;
+      have1 = true;
+      return;
+    }
+    const double f1 = p1.el - mask, fx = x.el - mask;
+    if (open) {
+      if (best_is_last) { best_next_t = x.t; best_is_last = false; }
+      if (fx < 0.0) {
+        const double los = root(p1.t, x.t, f1, fx);
+        if (failed) return;
+        emit(los, false);
+      } else if (x.el > best.el) {
+        best = x;
+        best_prev_t = p1.t;
+        best_is_last = true;
+      }
+    } else if (fx >= 0.0) {
+      const double aos = root(p1.t, x.t, f1, fx);
+      if (failed) return;
+      start_window(aos, false, x, p1.t);
+    } else if (have2 && p1.el >= p2.el && p1.el >= x.el && p1.lam <= lam_near) {
+      // Sampled local maximum below the mask: a short window may hide between samples.
+      ++s->counters_.max_refinements;
+      double tm = p1.t, em = p1.el;
+      bool ok = true;
+      brent_max([this](double t, double& v) { return el(t, v); }, p2.t, x.t, kMaxTolS, tm, em, ok);
+      if (failed) return;
+      if (em < p1.el) { tm = p1.t; em = p1.el; }
+      if (em >= mask) {
+        const double fm = em - mask;
+        const double aos = root(p2.t, tm, p2.el - mask, fm);
+        const double los = root(tm, x.t, fm, fx);
+        if (failed) return;
+        start_window(aos, false, Sample{tm, em, p1.lam}, tm);
+        best_next_t = tm;
+        best_is_last = false;
+        emit(los, false);
+      }
+    }
+    p2 = p1;
+    have2 = true;
+    p1 = x;
+  }
+  void finish(bool at_span_stop) {
+    if (failed || !open) return;
+    emit(p1.t, at_span_stop);
+  }
+};
+
+// ---------------------------------------------------------------------------
+ScheduleStatus Scheduler::bind(const Constellation* c, const Station* stations, std::size_t n) {
+  c_ = c;
+  st_ = stations;
+  nst_ = n;
+  if (c == nullptr || c->size() == 0 || stations == nullptr || n == 0 || n > kMaxStations)
+    return ScheduleStatus::kNoInput;
+  for (std::size_t i = 0; i < c->size(); ++i) {
+    const Sgp4& g = c->sat(i).sgp4;
+    const double a = g.semi_major_axis_er() * Sgp4Constants::kRadiusKm;
+    const double e = g.ecc();
+    Bounds b;
+    if (!g.deep_space()) {
+      b.r_max_km = a * (1.0 + e) * 1.01 + 30.0;
+      b.r_min_km = std::max(6000.0, a * (1.0 - e) * 0.99 - 30.0);
+      b.out_of_plane_rad = 0.5 * kRadPerDeg;
+    } else {
+      b.r_max_km = a * (1.0 + e + 0.03) + 100.0;
+      b.r_min_km = std::max(6000.0, a * (1.0 - e - 0.03) - 100.0);
+      b.out_of_plane_rad = 1.5 * kRadPerDeg;
+    }
+    const double hmom = std::sqrt(Sgp4Constants::kMu * a * (1.0 - e * e));
+    b.omega_max = 1.05 * hmom / (b.r_min_km * b.r_min_km) + kEarthRateRadS;
+    const double period_s = 2.0 * kPi / g.mean_motion_rad_min() * 60.0;
+    b.h_near_s = std::clamp(period_s / 200.0, 2.0, 300.0);
+    bounds_[i] = b;
+  }
+  return ScheduleStatus::kOk;
+}
+
+double Scheduler::lambda_limit(std::size_t sat, std::size_t st) const {
+  const Station& s = st_[st];
+  const double m = s.mask_deg * kRadPerDeg - s.vertical_deflection_rad - 0.02 * kRadPerDeg;
+  const double x = s.radius_km * std::cos(m) / bounds_[sat].r_max_km;
+  if (x >= 1.0) return 0.0;
+  return std::acos(x) - m;
+}
+
+bool Scheduler::eval_state(std::size_t sat, double t, Vec3d& ecef, Vec3d& r, Vec3d& v) {
+  const Sgp4& g = c_->sat(sat).sgp4;
+  ++counters_.propagations;
+  const Sgp4Error e = g.propagate((t - g.epoch_unix_s()) / 60.0, r, v);
+  if (e != Sgp4Error::kNone) {
+    if (!sat_failed_[sat] && fault_.error == Sgp4Error::kNone) {
+      fault_.sat = static_cast<std::uint16_t>(sat);
+      fault_.t_s = t;
+      fault_.error = e;
+    }
+    sat_failed_[sat] = true;
+    return false;
+  }
+  ecef = teme_to_ecef(r, gmst82(t));
+  // Re-check the pruning bounds on every state.
+  const Bounds& b = bounds_[sat];
+  const double rn = norm(r);
+  const double w = norm(cross(r, v)) / (rn * rn);
+  Vec3d hm;
+  {
+    const double i = g.incl_rad();
+    const double o = g.raan_rad() + g.raan_rate_rad_min() * (t - g.epoch_unix_s()) / 60.0;
+    hm = Vec3d{std::sin(i) * std::sin(o), -std::sin(i) * std::cos(o), std::cos(i)};
+  }
+  const double oop = std::fabs(std::asin(std::clamp(dot(r, hm) / rn, -1.0, 1.0)));
+  if (rn > b.r_max_km || rn < b.r_min_km || w > b.omega_max - kEarthRateRadS || oop > b.out_of_plane_rad)
+    ++counters_.margin_violations;
+  return true;
+}
+
+bool Scheduler::eval(std::size_t sat, std::size_t st, double t, Sample& s) {
+  Vec3d ecef, r, v;
+  if (!eval_state(sat, t, ecef, r, v)) return false;
+  const Station& k = st_[st];
+  s.t = t;
+  s.el = elevation_rad(k, ecef);
+  s.lam = std::acos(std::clamp(dot(ecef, k.radial) / norm(ecef), -1.0, 1.0));
+  return true;
+}
+
+ScheduleStatus Scheduler::scan(double start, double stop, WindowList& out) {
+  if (c_ == nullptr || nst_ == 0) return ScheduleStatus::kNoInput;
+  if (!std::isfinite(start) || !std::isfinite(stop) || !(stop > start) || stop - start > kMaxSpanS)
+    return ScheduleStatus::kBadSpan;
+  out.clear();
+  fault_ = {};
+  std::fill(sat_failed_, sat_failed_ + kMaxSatellites, false);
+  start_ = start;
+  stop_ = stop;
+  const std::size_t nsteps = static_cast<std::size_t>(std::ceil(stop - start));
+  bool dropped = false;
+  for (std::size_t i = 0; i < c_->size(); ++i) {
+    Tracker tr[kMaxStations];
+    for (std::size_t k = 0; k < nst_; ++k) {
+      tr[k].s = this;
+      tr[k].sat = i;
+      tr[k].st = k;
+      tr[k].mask = st_[k].mask_deg * kRadPerDeg;
+      tr[k].lam_near = lambda_limit(i, k);
+      tr[k].out = &out;
+    }
+    for (std::size_t n = 0; n <= nsteps && !sat_failed_[i]; ++n) {
+      const double t = n == nsteps ? stop : start + static_cast<double>(n);
+      Vec3d ecef, r, v;
+      if (!eval_state(i, t, ecef, r, v)) break;
+      const double rn = norm(ecef);
+      for (std::size_t k = 0; k < nst_; ++k) {
+        Sample s{t, elevation_rad(st_[k], ecef),
+                 std::acos(std::clamp(dot(ecef, st_[k].radial) / rn, -1.0, 1.0))};
+        tr[k].feed(s, n == 0);
+      }
+    }
+    for (std::size_t k = 0; k < nst_; ++k) {
+      if (!sat_failed_[i]) tr[k].finish(true);
+      dropped = dropped || tr[k].dropped;
+    }
+  }
+  out.sort();
+  if (dropped || out.overflow()) return ScheduleStatus::kCapacity;
+  return fault_.error != Sgp4Error::kNone ? ScheduleStatus::kSgp4Error : ScheduleStatus::kOk;
+}
+
+void Scheduler::plane_normal_ecef(std::size_t sat, double t, Vec3d& h) const {
+  const Sgp4& g = c_->sat(sat).sgp4;
+  const double i = g.incl_rad();
+  const double o = g.raan_rad() + g.raan_rate_rad_min() * (t - g.epoch_unix_s()) / 60.0;
+  const double phi = o - gmst82(t);  // RAAN measured from the Greenwich meridian
+  h = Vec3d{std::sin(i) * std::sin(phi), -std::sin(i) * std::cos(phi), std::cos(i)};
+}
+
+// Intervals of [a, b] in which |sin(angle(station, reference plane))| <= sin(B).
+ScheduleStatus Scheduler::plane_intervals(std::size_t fam, std::size_t st, double a, double b) {
+  const std::size_t ref = c_->family(fam).reference_sat;
+  const double lim = lambda_limit(ref, st) + bounds_[ref].out_of_plane_rad;
+  ref_off_[fam][st] = static_cast<std::uint32_t>(pool_n_);
+  ref_cnt_[fam][st] = 0;
+  auto push = [&](double x, double y) {
+    if (pool_n_ >= kMaxIntervalPool) { pool_overflow_ = true; return; }
+    pool_[pool_n_++] = Span{x, y};
+    ++ref_cnt_[fam][st];
+  };
+  if (lim >= 0.5 * kPi) {  // the cone always reaches the plane
+    push(a, b);
+    return pool_overflow_ ? ScheduleStatus::kCapacity : ScheduleStatus::kOk;
+  }
+  const double slim = std::sin(lim);
+  const double rate = kEarthRateRadS + std::fabs(c_->sat(ref).sgp4.raan_rate_rad_min()) / 60.0;
+  const Vec3d& sr = st_[st].radial;
+  auto g = [&](double t) {
+    ++counters_.plane_evaluations;
+    Vec3d h;
+    plane_normal_ecef(ref, t, h);
+    return std::fabs(dot(sr, h)) - slim;  // <= 0: plane visible
+  };
+  auto edge = [&](double lo, double hi, bool rising) {  // bisection to 1 s
+    for (int k = 0; k < 40 && hi - lo > 1.0; ++k) {
+      const double m = 0.5 * (lo + hi);
+      if ((g(m) <= 0.0) == rising) hi = m; else lo = m;
+    }
+    return rising ? lo : hi;  // widen outward
+  };
+  constexpr double kInside = 60.0;
+  double t = a, gt = g(a);
+  bool in = gt <= 0.0;
+  double open_t = a;
+  while (t < b) {
+    // |d(s.h)/dt| <= rate: outside, no entry before the cone distance is covered.
+    const double dt = in ? kInside : std::max(gt / rate, 1.0);
+    const double tn = std::min(b, t + dt);
+    const double gn = g(tn);
+    const bool inn = gn <= 0.0;
+    if (inn && !in) open_t = edge(t, tn, true);
+    if (!inn && in) push(open_t, edge(t, tn, false));
+    t = tn; gt = gn; in = inn;
+  }
+  if (in) push(open_t, b);
+  return pool_overflow_ ? ScheduleStatus::kCapacity : ScheduleStatus::kOk;
+}
+
+ScheduleStatus Scheduler::prepare_fast(double start, double stop) {
+  if (c_ == nullptr || nst_ == 0) return ScheduleStatus::kNoInput;
+  if (!std::isfinite(start) || !std::isfinite(stop) || !(stop > start) || stop - start > kMaxSpanS)
+    return ScheduleStatus::kBadSpan;
+  start_ = start;
+  stop_ = stop;
+  pool_n_ = 0;
+  pool_overflow_ = false;
+  fault_ = {};
+  std::fill(sat_failed_, sat_failed_ + kMaxSatellites, false);
+  for (std::size_t f = 0; f < c_->family_count(); ++f) {
+    const std::size_t ref = c_->family(f).reference_sat;
+    const double rel = kEarthRateRadS - c_->sat(ref).sgp4.raan_rate_rad_min() / 60.0;
+    const double lead = c_->family(f).shifted ? 2.0 * kPi / rel + 60.0 : 0.0;
+    for (std::size_t k = 0; k < nst_; ++k) {
+      const ScheduleStatus s = plane_intervals(f, k, start - lead - 2.0, stop + 2.0);
+      if (s != ScheduleStatus::kOk) return s;
+    }
+  }
+  return ScheduleStatus::kOk;
+}
+
+ScheduleStatus Scheduler::fast_pair(std::size_t i, std::size_t k, WindowList& out) {
+  if (sat_failed_[i]) return ScheduleStatus::kSgp4Error;
+  const SatelliteInfo& si = c_->sat(i);
+  const std::size_t fam = si.family;
+  const std::size_t ref = c_->family(fam).reference_sat;
+  const double rel = kEarthRateRadS - c_->sat(ref).sgp4.raan_rate_rad_min() / 60.0;
+  const double shift = si.raan_offset_rad / rel;
+  // Shifted reference intervals, clipped to the span (they are sorted and disjoint).
+  Span iv[512];
+  std::size_t n = 0;
+  for (std::uint32_t q = 0; q < ref_cnt_[fam][k]; ++q) {
+    const Span& p = pool_[ref_off_[fam][k] + q];
+    const double a = std::max(start_, p.a + shift), b = std::min(stop_, p.b + shift);
+    if (b < a) continue;
+    if (n > 0 && a <= iv[n - 1].b) { iv[n - 1].b = std::max(iv[n - 1].b, b); continue; }
+    if (n >= 512) return ScheduleStatus::kCapacity;
+    iv[n++] = Span{a, b};
+  }
+  const Bounds& bd = bounds_[i];
+  const double lam_lim = lambda_limit(i, k);
+  const double h = bd.h_near_s;
+  Tracker tr;
+  tr.s = this;
+  tr.sat = i;
+  tr.st = k;
+  tr.mask = st_[k].mask_deg * kRadPerDeg;
+  tr.lam_near = lam_lim + bd.omega_max * h;
+  tr.out = &out;
+  for (std::size_t q = 0; q < n; ++q) {
+    double t = iv[q].a;
+    const double b = iv[q].b;
+    tr.reset();
+    Sample s;
+    if (!eval(i, k, t, s)) return ScheduleStatus::kSgp4Error;
+    if (s.el >= tr.mask && t > start_) {
+      // Inside a window at an interval edge: the plane margin was too small.
+      ++counters_.margin_violations;
+      for (int back = 0; back < 100000 && s.el >= tr.mask && t > start_; ++back) {
+        t = std::max(start_, t - h);
+        if (!eval(i, k, t, s)) return ScheduleStatus::kSgp4Error;
+      }
+    }
+    for (;;) {
+      tr.feed(s, t <= start_);
+      if (tr.failed) return ScheduleStatus::kSgp4Error;
+      if (t >= stop_) { tr.finish(true); break; }
+      if (t >= b && !tr.open) break;
+      if (t >= b) ++counters_.margin_violations;  // window runs past the plane interval
+      const double dt = s.lam > lam_lim ? std::max((s.lam - lam_lim) / bd.omega_max, h) : h;
+      const double tn = t < b ? std::min(b, t + dt) : std::min(stop_, t + h);
+      t = tn;
+      if (!eval(i, k, t, s)) return ScheduleStatus::kSgp4Error;
+    }
+    if (tr.dropped) return ScheduleStatus::kCapacity;
+  }
+  return ScheduleStatus::kOk;
+}
+
+ScheduleStatus Scheduler::fast(double start, double stop, WindowList& out) {
+  const ScheduleStatus p = prepare_fast(start, stop);
+  if (p != ScheduleStatus::kOk) return p;
+  out.clear();
+  ScheduleStatus worst = ScheduleStatus::kOk;
+  for (std::size_t i = 0; i < c_->size(); ++i) {
+    for (std::size_t k = 0; k < nst_; ++k) {
+      const ScheduleStatus s = fast_pair(i, k, out);
+      if (s == ScheduleStatus::kCapacity) worst = s;
+      else if (s != ScheduleStatus::kOk && worst == ScheduleStatus::kOk) worst = s;
+      if (s == ScheduleStatus::kSgp4Error) break;
+    }
+  }
+  out.sort();
+  if (out.overflow()) return ScheduleStatus::kCapacity;
+  return worst;
+}
+
+// ---------------------------------------------------------------------------
+namespace {
+long days_from_civil(long y, unsigned m, unsigned d) {
+  y -= m <= 2;
+  const long era = (y >= 0 ? y : y - 399) / 400;
+  const unsigned yoe = static_cast<unsigned>(y - era * 400);
+  const unsigned doy = (153 * (m > 2 ? m - 3 : m + 9) + 2) / 5 + d - 1;
+  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+  return era * 146097 + static_cast<long>(doe) - 719468;
+}
+}  // namespace
+
+void format_iso8601_ms(double unix_s, char out[25]) {
+  const long long ms = std::llround(unix_s * 1000.0);
+  long long days = ms / 86400000LL;
+  long long rem = ms % 86400000LL;
+  if (rem < 0) { rem += 86400000LL; --days; }
+  long z = static_cast<long>(days) + 719468;
+  const long era = (z >= 0 ? z : z - 146096) / 146097;
+  const long doe = z - era * 146097;
+  const long yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  long y = yoe + era * 400;
+  const long doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const long mp = (5 * doy + 2) / 153;
+  const long d = doy - (153 * mp + 2) / 5 + 1;
+  const long m = mp < 10 ? mp + 3 : mp - 9;
+  if (m <= 2) ++y;
+  const int hh = static_cast<int>(rem / 3600000), mi = static_cast<int>(rem / 60000 % 60);
+  const int ss = static_cast<int>(rem / 1000 % 60), mss = static_cast<int>(rem % 1000);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", static_cast<int>(y % 10000),
+                static_cast<int>(m), static_cast<int>(d), hh, mi, ss, mss);
+  std::memcpy(out, buf, 24);
+  out[24] = '\0';
+}
+
+bool parse_iso8601(const char* s, double& unix_s) {
+  if (s == nullptr) return false;
+  int y = 0, mo = 0, d = 0, h = 0, mi = 0;
+  double sec = 0.0;
+  const std::size_t n = std::strlen(s);
+  if (n < 16 || n > 40) return false;
+  auto digits = [&](std::size_t at, std::size_t cnt, int& v) {
+    v = 0;
+    for (std::size_t k = 0; k < cnt; ++k) {
+      if (at + k >= n || s[at + k] < '0' || s[at + k] > '9') return false;
+      v = v * 10 + (s[at + k] - '0');
+    }
+    return true;
+  };
+  if (!digits(0, 4, y) || s[4] != '-' || !digits(5, 2, mo) || s[7] != '-' || !digits(8, 2, d) ||
+      (s[10] != 'T' && s[10] != ' ') || !digits(11, 2, h) || s[13] != ':' || !digits(14, 2, mi))
+    return false;
+  std::size_t p = 16;
+  if (p < n && s[p] == ':') {
+    int si = 0;
+    if (!digits(p + 1, 2, si)) return false;
+    sec = si;
+    p += 3;
+    if (p < n && s[p] == '.') {
+      ++p;
+      double scale = 0.1;
+      std::size_t k = 0;
+      while (p < n && s[p] >= '0' && s[p] <= '9' && k < 9) { sec += (s[p] - '0') * scale; scale *= 0.1; ++p; ++k; }
+      if (k == 0) return false;
+    }
+  }
+  if (p < n && s[p] == 'Z') ++p;
+  if (p != n) return false;
+  static const int mdays[12] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  if (y < 1957 || y > 2056 || mo < 1 || mo > 12 || d < 1 || d > mdays[mo - 1] ||
+      (mo == 2 && d == 29 && !leap) || h > 23 || mi > 59 || sec >= 60.0)
+    return false;
+  unix_s = static_cast<double>(days_from_civil(y, static_cast<unsigned>(mo), static_cast<unsigned>(d))) * 86400.0 +
+           h * 3600.0 + mi * 60.0 + sec;
+  return true;
+}
+
+}  // namespace bins::visibility
