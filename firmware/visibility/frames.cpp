@@ -71,4 +71,22 @@ double elevation_rad(const Station& s, const Vec3d& r) {
   return std::asin(std::fmax(-1.0, std::fmin(1.0, sn)));
 }
 
+Vec3d teme_to_ecef_velocity(const Vec3d& v, const Vec3d& r_ecef, double g) {
+  const Vec3d vr = teme_to_ecef(v, g);
+  return Vec3d{vr.x + kEarthRateRadS * r_ecef.y, vr.y - kEarthRateRadS * r_ecef.x, vr.z};
+}
+
+double elevation_rad(const Station& s, const Vec3d& r, const Vec3d& v, double& rate) {
+  const double dx = r.x - s.ecef_km.x, dy = r.y - s.ecef_km.y, dz = r.z - s.ecef_km.z;
+  const double d2 = dx * dx + dy * dy + dz * dz;
+  const double d = std::sqrt(d2);
+  const double un = dx * s.up.x + dy * s.up.y + dz * s.up.z;
+  const double vn = v.x * s.up.x + v.y * s.up.y + v.z * s.up.z;
+  const double dd = (dx * v.x + dy * v.y + dz * v.z) / d;  // range rate
+  const double sn = std::fmax(-1.0, std::fmin(1.0, un / d));
+  const double ce = std::sqrt(std::fmax(1e-30, 1.0 - sn * sn));
+  rate = (vn * d - un * dd) / (d2 * ce);
+  return std::asin(sn);
+}
+
 }  // namespace bins::visibility

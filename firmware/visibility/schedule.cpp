@@ -65,60 +65,40 @@ double brent_root(F&& f, double a, double b, double fa, double fb, double tol, b
   return b;
 }
 
-// Brent's minimiser of -el on [a, b]; returns the best point found.
-template <typename F>
-void brent_max(F&& el, double a, double b, double tol, double& tmax, double& emax, bool& ok) {
-  constexpr double cgold = 0.3819660112501051;
+// Safeguarded Newton on a bracket, started from the cubic Hermite
+// interpolant of the bracket's values and slopes (no propagation).
+template <typename G>
+double newton_root(G&& g, double a, double b, double fa, double da, double fb, double db, double tol,
+                   bool& ok) {
   ok = true;
-  double x = a + cgold * (b - a), w = x, v = x, fx = 0, d = 0, e = 0;
-  if (!el(x, fx)) { ok = false; return; }
-  fx = -fx;
-  double fw = fx, fv = fx;
-  for (int iter = 0; iter < 100; ++iter) {
-    const double xm = 0.5 * (a + b);
-    const double tol1 = tol + 2.0 * kEps * std::fabs(x), tol2 = 2.0 * tol1;
-    if (std::fabs(x - xm) <= tol2 - 0.5 * (b - a)) break;
-    if (std::fabs(e) > tol1) {
-      const double r = (x - w) * (fx - fv);
-      double q = (x - v) * (fx - fw);
-      double p = (x - v) * q - (x - w) * r;
-      q = 2.0 * (q - r);
-      if (q > 0.0) p = -p;
-      q = std::fabs(q);
-      const double etemp = e;
-      e = d;
-      if (std::fabs(p) >= std::fabs(0.5 * q * etemp) || p <= q * (a - x) || p >= q * (b - x)) {
-        e = x >= xm ? a - x : b - x;
-        d = cgold * e;
-      } else {
-        d = p / q;
-        const double u = x + d;
-        if (u - a < tol2 || b - u < tol2) d = std::copysign(tol1, xm - x);
-      }
-    } else {
-      e = x >= xm ? a - x : b - x;
-      d = cgold * e;
-    }
-    const double u = std::fabs(d) >= tol1 ? x + d : x + std::copysign(tol1, d);
-    double fu = 0;
-    if (!el(u, fu)) { ok = false; return; }
-    fu = -fu;
-    if (fu <= fx) {
-      if (u >= x) a = x; else b = x;
-      v = w; w = x; x = u;
-      fv = fw; fw = fx; fx = fu;
-    } else {
-      if (u < x) a = u; else b = u;
-      if (fu <= fw || w == x) {
-        v = w; w = u; fv = fw; fw = fu;
-      } else if (fu <= fv || v == x || v == w) {
-        v = u; fv = fu;
-      }
-    }
+  double lo = a, hi = b;
+  if (fa > 0.0) { lo = b; hi = a; }  // f(lo) < 0 <= f(hi); lo may be > hi
+  const double h = b - a;
+  auto herm = [&](double u) {
+    const double u2 = u * u, u3 = u2 * u;
+    return (2 * u3 - 3 * u2 + 1) * fa + (u3 - 2 * u2 + u) * h * da + (-2 * u3 + 3 * u2) * fb +
+           (u3 - u2) * h * db;
+  };
+  double ul = 0.0, uh = 1.0;
+  if (fa > 0.0) { ul = 1.0; uh = 0.0; }
+  for (int k = 0; k < 30; ++k) {
+    const double um = 0.5 * (ul + uh);
+    if (herm(um) < 0.0) ul = um; else uh = um;
   }
-  tmax = x;
-  emax = -fx;
+  double x = a + 0.5 * (ul + uh) * h;
+  for (int it = 0; it < 40; ++it) {
+    double fx = 0, dx = 0;
+    if (!g(x, fx, dx)) { ok = false; return x; }
+    if (fx < 0.0) lo = x; else hi = x;
+    double xn = dx != 0.0 ? x - fx / dx : 0.5 * (lo + hi);
+    const double mn = std::min(lo, hi), mx = std::max(lo, hi);
+    if (!(xn > mn && xn < mx)) xn = 0.5 * (lo + hi);
+    if (std::fabs(xn - x) < tol || std::fabs(hi - lo) < tol) return xn;
+    x = xn;
+  }
+  return x;
 }
+
 }  // namespace
 
 const char* to_string(ScheduleStatus s) {
@@ -162,8 +142,7 @@ struct Scheduler::Tracker {
   Sample p1, p2;
   bool open = false;
   Window w;
-  Sample best;
-  double best_prev_t = 0, best_next_t = 0;
+  Sample best, best_prev, best_next;
   bool best_is_last = false;
   bool failed = false;
   bool dropped = false;
@@ -180,11 +159,31 @@ struct Scheduler::Tracker {
     v = x.el;
     return true;
   }
-  double root(double a, double b, double fa, double fb) {
+  bool fd(double t, double& v, double& d) {
+    Sample x;
+    if (!s->eval(sat, st, t, x)) { failed = true; return false; }
+    v = x.el - mask;
+    d = x.eld;
+    return true;
+  }
+  double root(const Sample& a, const Sample& b) {
     ++s->counters_.root_refinements;
     bool ok = true;
-    const double r = brent_root([this](double t, double& v) { return f(t, v); }, a, b, fa, fb, kRootTolS, ok);
-    return r;
+    return newton_root([this](double t, double& v, double& d) { return fd(t, v, d); }, a.t, b.t,
+                       a.el - mask, a.eld, b.el - mask, b.eld, 0.2 * kRootTolS, ok);
+  }
+  // Maximum of el between samples a and b with eld(a) > 0 > eld(b).
+  bool peak(const Sample& a, const Sample& b, double& tm, double& em) {
+    ++s->counters_.max_refinements;
+    bool ok = true;
+    tm = brent_root([this](double t, double& v) {
+      Sample x;
+      if (!s->eval(sat, st, t, x)) { failed = true; return false; }
+      v = x.eld;
+      return true;
+    }, a.t, b.t, a.eld, b.eld, kMaxTolS, ok);
+    if (!ok) return false;
+    return el(tm, em);
   }
   void reset() {
     have1 = have2 = false;
@@ -193,21 +192,22 @@ struct Scheduler::Tracker {
   void emit(double los, bool clipped) {
     w.los_s = los;
     w.los_clipped = clipped;
-    double lo = std::max(w.aos_s, best_prev_t), hi = std::min(los, best_is_last ? los : best_next_t);
     double tm = best.t, em = best.el;
-    if (hi - lo > 2.0 * kMaxTolS) {
-      ++s->counters_.max_refinements;
+    // The maximum lies where eld changes sign next to the best sample.
+    const Sample* lo = nullptr;
+    const Sample* hi = nullptr;
+    if (best.eld > 0.0 && !best_is_last && best_next.eld < 0.0) { lo = &best; hi = &best_next; }
+    else if (best.eld < 0.0 && best_prev.t < best.t && best_prev.eld > 0.0) { lo = &best_prev; hi = &best; }
+    if (lo != nullptr && hi->t - lo->t > 2.0 * kMaxTolS) {
       double t2 = 0, e2 = -10;
-      bool ok = true;
-      brent_max([this](double t, double& v) { return el(t, v); }, lo, hi, kMaxTolS, t2, e2, ok);
-      if (ok && e2 > em) { tm = t2; em = e2; }
+      if (peak(*lo, *hi, t2, e2) && e2 > em) { tm = t2; em = e2; }
     }
     w.max_el_time_s = tm;
     w.max_el_deg = em * kDegPerRad;
     if (!out->push(w)) dropped = true;
     open = false;
   }
-  void start_window(double aos, bool clipped, const Sample& first, double prev_t) {
+  void start_window(double aos, bool clipped, const Sample& first, const Sample& prev) {
     open = true;
     w = Window{};
     w.sat = static_cast<std::uint16_t>(sat);
@@ -215,49 +215,50 @@ struct Scheduler::Tracker {
     w.aos_s = aos;
     w.aos_clipped = clipped;
     best = first;
-    best_prev_t = prev_t;
+    best_prev = prev;
     best_is_last = true;
   }
   // `span_start`: the first sample of the whole span (clipping).
   void feed(const Sample& x, bool at_span_start) {
     if (failed) return;
     if (!have1) {
-      if (x.el >= mask) start_window(x.t, at_span_start, x, x.t);
+      if (x.el >= mask) start_window(x.t, at_span_start, x, x);
       p1 = x;
       have1 = true;
       return;
     }
-    const double f1 = p1.el - mask, fx = x.el - mask;
+    const double fx = x.el - mask;
     if (open) {
-      if (best_is_last) { best_next_t = x.t; best_is_last = false; }
+      if (best_is_last) { best_next = x; best_is_last = false; }
       if (fx < 0.0) {
-        const double los = root(p1.t, x.t, f1, fx);
+        const double los = root(p1, x);
         if (failed) return;
         emit(los, false);
       } else if (x.el > best.el) {
         best = x;
-        best_prev_t = p1.t;
+        best_prev = p1;
         best_is_last = true;
       }
     } else if (fx >= 0.0) {
-      const double aos = root(p1.t, x.t, f1, fx);
+      const double aos = root(p1, x);
       if (failed) return;
-      start_window(aos, false, x, p1.t);
+      start_window(aos, false, x, p1);
     } else if (have2 && p1.el >= p2.el && p1.el >= x.el && p1.lam <= lam_near) {
       // Sampled local maximum below the mask: a short window may hide between samples.
-      ++s->counters_.max_refinements;
+      const Sample* lo = nullptr;
+      const Sample* hi = nullptr;
+      if (p1.eld > 0.0 && x.eld < 0.0) { lo = &p1; hi = &x; }
+      else if (p1.eld < 0.0 && p2.eld > 0.0) { lo = &p2; hi = &p1; }
       double tm = p1.t, em = p1.el;
-      bool ok = true;
-      brent_max([this](double t, double& v) { return el(t, v); }, p2.t, x.t, kMaxTolS, tm, em, ok);
-      if (failed) return;
-      if (em < p1.el) { tm = p1.t; em = p1.el; }
+      if (lo != nullptr && !peak(*lo, *hi, tm, em)) return;
       if (em >= mask) {
-        const double fm = em - mask;
-        const double aos = root(p2.t, tm, p2.el - mask, fm);
-        const double los = root(tm, x.t, fm, fx);
+        Sample m;
+        if (!s->eval(sat, st, tm, m)) { failed = true; return; }
+        const double aos = root(p2, m);
+        const double los = root(m, x);
         if (failed) return;
-        start_window(aos, false, Sample{tm, em, p1.lam}, tm);
-        best_next_t = tm;
+        start_window(aos, false, m, m);
+        best_next = m;
         best_is_last = false;
         emit(los, false);
       }
@@ -296,7 +297,7 @@ ScheduleStatus Scheduler::bind(const Constellation* c, const Station* stations, 
     const double hmom = std::sqrt(Sgp4Constants::kMu * a * (1.0 - e * e));
     b.omega_max = 1.05 * hmom / (b.r_min_km * b.r_min_km) + kEarthRateRadS;
     const double period_s = 2.0 * kPi / g.mean_motion_rad_min() * 60.0;
-    b.h_near_s = std::clamp(period_s / 200.0, 2.0, 300.0);
+    b.h_near_s = std::clamp(period_s / 100.0, 2.0, 600.0);
     bounds_[i] = b;
   }
   return ScheduleStatus::kOk;
@@ -310,7 +311,7 @@ double Scheduler::lambda_limit(std::size_t sat, std::size_t st) const {
   return std::acos(x) - m;
 }
 
-bool Scheduler::eval_state(std::size_t sat, double t, Vec3d& ecef, Vec3d& r, Vec3d& v) {
+bool Scheduler::eval_state(std::size_t sat, double t, Vec3d& ecef, Vec3d& ve, Vec3d& r, Vec3d& v) {
   const Sgp4& g = c_->sat(sat).sgp4;
   ++counters_.propagations;
   const Sgp4Error e = g.propagate((t - g.epoch_unix_s()) / 60.0, r, v);
@@ -323,7 +324,9 @@ bool Scheduler::eval_state(std::size_t sat, double t, Vec3d& ecef, Vec3d& r, Vec
     sat_failed_[sat] = true;
     return false;
   }
-  ecef = teme_to_ecef(r, gmst82(t));
+  const double g82 = gmst82(t);
+  ecef = teme_to_ecef(r, g82);
+  ve = teme_to_ecef_velocity(v, ecef, g82);
   // Re-check the pruning bounds on every state.
   const Bounds& b = bounds_[sat];
   const double rn = norm(r);
@@ -341,12 +344,22 @@ bool Scheduler::eval_state(std::size_t sat, double t, Vec3d& ecef, Vec3d& r, Vec
 }
 
 bool Scheduler::eval(std::size_t sat, std::size_t st, double t, Sample& s) {
-  Vec3d ecef, r, v;
-  if (!eval_state(sat, t, ecef, r, v)) return false;
+  Vec3d ecef, ve, r, v;
+  if (!eval_state(sat, t, ecef, ve, r, v)) return false;
   const Station& k = st_[st];
   s.t = t;
-  s.el = elevation_rad(k, ecef);
-  s.lam = std::acos(std::clamp(dot(ecef, k.radial) / norm(ecef), -1.0, 1.0));
+  s.el = elevation_rad(k, ecef, ve, s.eld);
+  const double rn = norm(ecef);
+  s.lam = std::acos(std::clamp(dot(ecef, k.radial) / rn, -1.0, 1.0));
+  // Angle along the satellite's mean plane from the station's projection.
+  Vec3d h;
+  plane_normal_ecef(sat, t, h);
+  const double sh = dot(k.radial, h), eh = dot(ecef, h) / rn;
+  const Vec3d sp{k.radial.x - sh * h.x, k.radial.y - sh * h.y, k.radial.z - sh * h.z};
+  const Vec3d ep{ecef.x / rn - eh * h.x, ecef.y / rn - eh * h.y, ecef.z / rn - eh * h.z};
+  double du = std::atan2(dot(h, cross(sp, ep)), dot(sp, ep));
+  if (du < 0.0) du += 2.0 * kPi;
+  s.du = du;
   return true;
 }
 
@@ -373,12 +386,14 @@ ScheduleStatus Scheduler::scan(double start, double stop, WindowList& out) {
     }
     for (std::size_t n = 0; n <= nsteps && !sat_failed_[i]; ++n) {
       const double t = n == nsteps ? stop : start + static_cast<double>(n);
-      Vec3d ecef, r, v;
-      if (!eval_state(i, t, ecef, r, v)) break;
+      Vec3d ecef, ve, r, v;
+      if (!eval_state(i, t, ecef, ve, r, v)) break;
       const double rn = norm(ecef);
       for (std::size_t k = 0; k < nst_; ++k) {
-        Sample s{t, elevation_rad(st_[k], ecef),
-                 std::acos(std::clamp(dot(ecef, st_[k].radial) / rn, -1.0, 1.0))};
+        Sample s;
+        s.t = t;
+        s.el = elevation_rad(st_[k], ecef, ve, s.eld);
+        s.lam = std::acos(std::clamp(dot(ecef, st_[k].radial) / rn, -1.0, 1.0));
         tr[k].feed(s, n == 0);
       }
     }
@@ -492,6 +507,19 @@ ScheduleStatus Scheduler::fast_pair(std::size_t i, std::size_t k, WindowList& ou
   const Bounds& bd = bounds_[i];
   const double lam_lim = lambda_limit(i, k);
   const double h = bd.h_near_s;
+  // Period step: visibility needs the in-plane angle du within lim_u of 0
+  // (lambda >= |du| up to the out-of-plane margin). du grows at most at
+  // rate_max, and only grows when the slowest in-plane motion beats the
+  // plane's rotation under the station; then no pass can start before du
+  // has wrapped round to 2pi - lim_u.
+  const Sgp4& g = si.sgp4;
+  const double node_rate = std::fabs(g.raan_rate_rad_min()) / 60.0;
+  const double a_km = g.semi_major_axis_er() * Sgp4Constants::kRadiusKm;
+  const double h_min = 0.95 * std::sqrt(Sgp4Constants::kMu * a_km * (1.0 - g.ecc() * g.ecc()));
+  const double rate_min = h_min / (bd.r_max_km * bd.r_max_km) - kEarthRateRadS - node_rate;
+  const double rate_max = bd.omega_max + node_rate;
+  const double lim_u = lam_lim + 2.0 * bd.out_of_plane_rad + kRadPerDeg;
+  const bool period_step = rate_min > 0.0 && lim_u < kPi;
   Tracker tr;
   tr.s = this;
   tr.sat = i;
@@ -519,7 +547,9 @@ ScheduleStatus Scheduler::fast_pair(std::size_t i, std::size_t k, WindowList& ou
       if (t >= stop_) { tr.finish(true); break; }
       if (t >= b && !tr.open) break;
       if (t >= b) ++counters_.margin_violations;  // window runs past the plane interval
-      const double dt = s.lam > lam_lim ? std::max((s.lam - lam_lim) / bd.omega_max, h) : h;
+      double dt = s.lam > lam_lim ? std::max((s.lam - lam_lim) / bd.omega_max, h) : h;
+      if (period_step && s.du > lim_u && s.du < 2.0 * kPi - lim_u)
+        dt = std::max(dt, (2.0 * kPi - lim_u - s.du) / rate_max);
       const double tn = t < b ? std::min(b, t + dt) : std::min(stop_, t + h);
       t = tn;
       if (!eval(i, k, t, s)) return ScheduleStatus::kSgp4Error;

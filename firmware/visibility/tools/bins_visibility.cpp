@@ -110,6 +110,8 @@ int main(int argc, char** argv) {
   app.add_option("--method", method, "fast|scan")->check(CLI::IsMember({"fast", "scan"}));
   app.add_option("--format", format, "json|csv|table")->check(CLI::IsMember({"json", "csv", "table"}));
   app.add_option("--out", out, "output file (default stdout)");
+  bool stats = false;
+  app.add_flag("--stats", stats, "print work counters to stderr");
 
   auto* walker = app.add_subcommand("walker", "write a Walker-delta constellation as TLEs");
   unsigned total = 0, planes = 0, phasing = 0;
@@ -192,6 +194,13 @@ int main(int argc, char** argv) {
     std::cerr << "bins-visibility: warning: " << g_sched.counters().margin_violations
               << " pruning-bound violations (report this case)\n";
 
+  if (stats) {
+    const auto& k = g_sched.counters();
+    std::cerr << "propagations " << k.propagations << " plane_evaluations " << k.plane_evaluations
+              << " root_refinements " << k.root_refinements << " max_refinements " << k.max_refinements
+              << " margin_violations " << k.margin_violations << " windows " << g_windows.size()
+              << " wall_s " << wall << "\n";
+  }
   std::ofstream fo;
   if (!out.empty()) {
     fo.open(out);

@@ -57,5 +57,9 @@ StationError make_station(const char* name, double lat_deg, double lon_deg, doub
 
 // Geodetic elevation (rad) of an Earth-fixed position seen from `s`.
 double elevation_rad(const Station& s, const Vec3d& r_ecef_km);
+// Same, with its time derivative (rad/s) from the Earth-fixed velocity.
+double elevation_rad(const Station& s, const Vec3d& r_ecef_km, const Vec3d& v_ecef_km_s, double& rate_rad_s);
+// Earth-fixed velocity from TEME r, v (rotation by GMST minus Earth rotation).
+Vec3d teme_to_ecef_velocity(const Vec3d& v_teme, const Vec3d& r_ecef_km, double gmst_rad);
 
 }  // namespace bins::visibility

@@ -102,7 +102,8 @@ class Scheduler {
   const ScheduleFault& fault() const { return fault_; }
 
   struct Sample {
-    double t = 0, el = 0, lam = 0;
+    double t = 0, el = 0, lam = 0, eld = 0;  // eld: d(el)/dt, rad/s
+    double du = 0;  // in-plane angle station-projection -> satellite, [0, 2pi)
   };
   struct Bounds {  // per satellite
     double r_min_km = 0, r_max_km = 0, omega_max = 0, h_near_s = 0, out_of_plane_rad = 0;
@@ -111,7 +112,7 @@ class Scheduler {
  private:
   struct Tracker;
   bool eval(std::size_t sat, std::size_t st, double t, Sample& s);
-  bool eval_state(std::size_t sat, double t, Vec3d& ecef, Vec3d& r, Vec3d& v);
+  bool eval_state(std::size_t sat, double t, Vec3d& ecef, Vec3d& ve, Vec3d& r, Vec3d& v);
   double lambda_limit(std::size_t sat, std::size_t st) const;
   ScheduleStatus plane_intervals(std::size_t fam, std::size_t st, double a, double b);
   void plane_normal_ecef(std::size_t sat, double t, Vec3d& h) const;
