@@ -7,3 +7,20 @@ target_link_libraries(test_visibility PRIVATE bins_visibility bins_test_main bin
 target_compile_definitions(test_visibility PRIVATE
   BINS_SGP4_DATA_DIR="${BINS_SGP4_DATA_DIR}")
 gtest_discover_tests(test_visibility PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Independent implementation: Skyfield (Debian python3-skyfield), via the CLI.
+add_test(NAME visibility_vs_skyfield
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/skyfield_check.py
+          --cli $<TARGET_FILE:bins-visibility> --workdir ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(visibility_vs_skyfield PROPERTIES LABELS unit TIMEOUT 300)
+
+# CLI: bad input gives a clear message and a non-zero exit.
+add_test(NAME visibility_cli_bad_input
+  COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:bins-visibility> ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(visibility_cli_bad_input PROPERTIES LABELS unit)
+
+if(BINS_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_visibility bench_visibility.cpp)
+  target_link_libraries(bench_visibility PRIVATE bins_visibility benchmark::benchmark bins_warnings)
+endif()
