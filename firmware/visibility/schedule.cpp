@@ -487,7 +487,13 @@ ScheduleStatus Scheduler::prepare_fast(double start, double stop) {
 }
 
 ScheduleStatus Scheduler::fast_pair(std::size_t i, std::size_t k, WindowList& out) {
+  return fast_pair(i, k, out, start_, stop_);
+}
+
+ScheduleStatus Scheduler::fast_pair(std::size_t i, std::size_t k, WindowList& out, double lo, double hi) {
   if (sat_failed_[i]) return ScheduleStatus::kSgp4Error;
+  const double start = std::max(lo, start_), stop = std::min(hi, stop_);
+  if (!(stop > start)) return ScheduleStatus::kOk;
   const SatelliteInfo& si = c_->sat(i);
   const std::size_t fam = si.family;
   const std::size_t ref = c_->family(fam).reference_sat;
@@ -498,7 +504,7 @@ ScheduleStatus Scheduler::fast_pair(std::size_t i, std::size_t k, WindowList& ou
   std::size_t n = 0;
   for (std::uint32_t q = 0; q < ref_cnt_[fam][k]; ++q) {
     const Span& p = pool_[ref_off_[fam][k] + q];
-    const double a = std::max(start_, p.a + shift), b = std::min(stop_, p.b + shift);
+    const double a = std::max(start, p.a + shift), b = std::min(stop, p.b + shift);
     if (b < a) continue;
     if (n > 0 && a <= iv[n - 1].b) { iv[n - 1].b = std::max(iv[n - 1].b, b); continue; }
     if (n >= 512) return ScheduleStatus::kCapacity;
@@ -533,24 +539,24 @@ ScheduleStatus Scheduler::fast_pair(std::size_t i, std::size_t k, WindowList& ou
     tr.reset();
     Sample s;
     if (!eval(i, k, t, s)) return ScheduleStatus::kSgp4Error;
-    if (s.el >= tr.mask && t > start_) {
+    if (s.el >= tr.mask && t > start) {
       // Inside a window at an interval edge: the plane margin was too small.
       ++counters_.margin_violations;
-      for (int back = 0; back < 100000 && s.el >= tr.mask && t > start_; ++back) {
-        t = std::max(start_, t - h);
+      for (int back = 0; back < 100000 && s.el >= tr.mask && t > start; ++back) {
+        t = std::max(start, t - h);
         if (!eval(i, k, t, s)) return ScheduleStatus::kSgp4Error;
       }
     }
     for (;;) {
-      tr.feed(s, t <= start_);
+      tr.feed(s, t <= start);
       if (tr.failed) return ScheduleStatus::kSgp4Error;
-      if (t >= stop_) { tr.finish(true); break; }
+      if (t >= stop) { tr.finish(true); break; }
       if (t >= b && !tr.open) break;
       if (t >= b) ++counters_.margin_violations;  // window runs past the plane interval
       double dt = s.lam > lam_lim ? std::max((s.lam - lam_lim) / bd.omega_max, h) : h;
       if (period_step && s.du > lim_u && s.du < 2.0 * kPi - lim_u)
         dt = std::max(dt, (2.0 * kPi - lim_u - s.du) / rate_max);
-      const double tn = t < b ? std::min(b, t + dt) : std::min(stop_, t + h);
+      const double tn = t < b ? std::min(b, t + dt) : std::min(stop, t + h);
       t = tn;
       if (!eval(i, k, t, s)) return ScheduleStatus::kSgp4Error;
     }

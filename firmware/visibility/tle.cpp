@@ -260,8 +260,10 @@ TleParseError parse_tle_lines(const char* name, std::size_t name_len, const char
   return cx.err;
 }
 
-TleParseError parse_tle_buffer(const char* data, std::size_t len, Tle* out, std::size_t capacity,
-                               std::size_t& count, const TleParseOptions& opt) {
+namespace {
+TleParseError parse_buffer(const char* data, std::size_t len, Tle* out, std::size_t capacity,
+                           std::size_t& count, const TleParseOptions& opt, TleParseError* errors,
+                           std::size_t max_errors, std::size_t* n_errors) {
   count = 0;
   struct Line { const char* p; std::size_t n; std::uint32_t no; };
   std::size_t pos = 0;
@@ -309,11 +311,33 @@ TleParseError parse_tle_buffer(const char* data, std::size_t len, Tle* out, std:
     if (e.code != TleError::kOk) {
       e.text_line = e.line == 0 ? name.no : (e.line == 1 ? l1.no : l2.no);
       if (e.line == 0 && name.p == nullptr) e.text_line = l1.no;
-      return e;
+      if (n_errors == nullptr) return e;
+      if (*n_errors < max_errors && errors != nullptr) errors[*n_errors] = e;
+      ++*n_errors;
+      continue;
     }
     ++count;
   }
   return TleParseError{};
+}
+}  // namespace
+
+TleParseError parse_tle_buffer(const char* data, std::size_t len, Tle* out, std::size_t capacity,
+                               std::size_t& count, const TleParseOptions& opt) {
+  return parse_buffer(data, len, out, capacity, count, opt, nullptr, 0, nullptr);
+}
+
+std::size_t parse_tle_buffer_skip_bad(const char* data, std::size_t len, Tle* out,
+                                      std::size_t capacity, std::size_t& count,
+                                      TleParseError* errors, std::size_t max_errors,
+                                      const TleParseOptions& opt) {
+  std::size_t n = 0;
+  const TleParseError e = parse_buffer(data, len, out, capacity, count, opt, errors, max_errors, &n);
+  if (e.code != TleError::kOk) {  // structural end-of-buffer / capacity errors end the scan
+    if (n < max_errors && errors != nullptr) errors[n] = e;
+    ++n;
+  }
+  return n;
 }
 
 namespace {

@@ -8,6 +8,14 @@ target_compile_definitions(test_visibility PRIVATE
   BINS_SGP4_DATA_DIR="${BINS_SGP4_DATA_DIR}")
 gtest_discover_tests(test_visibility PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# Flag source and its config section (own binary: it replaces operator new
+# to prove the loop path allocation-free).
+add_executable(test_visibility_flags test_flag_source.cpp)
+target_link_libraries(test_visibility_flags PRIVATE bins_visibility_config bins_test_main bins_tomlpp bins_warnings)
+# The replaced global operator new/delete pair (malloc/free) trips GCC 12.
+target_compile_options(test_visibility_flags PRIVATE -Wno-mismatched-new-delete)
+gtest_discover_tests(test_visibility_flags PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 # Independent implementation: Skyfield (Debian python3-skyfield), via the CLI.
 add_test(NAME visibility_vs_skyfield
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/skyfield_check.py

@@ -49,6 +49,7 @@ class WindowList {
  public:
   bool push(const Window& w);
   void clear() { n_ = 0; overflow_ = false; }
+  void truncate(std::size_t n) { if (n < n_) n_ = n; }
   void sort();  // by aos, then sat, then station
   std::size_t size() const { return n_; }
   bool overflow() const { return overflow_; }
@@ -96,6 +97,11 @@ class Scheduler {
   // search pairs one at a time. prepare_fast costs no propagation.
   ScheduleStatus prepare_fast(double start_s, double stop_s);
   ScheduleStatus fast_pair(std::size_t sat, std::size_t station, WindowList& out);
+  // Only [lo, hi] (inside the prepared span); windows crossing lo or hi are
+  // clipped there and flagged (the caller merges adjacent slices).
+  ScheduleStatus fast_pair(std::size_t sat, std::size_t station, WindowList& out, double lo, double hi);
+  double span_start() const { return start_; }
+  double span_stop() const { return stop_; }
 
   const ScheduleCounters& counters() const { return counters_; }
   void reset_counters() { counters_ = {}; }

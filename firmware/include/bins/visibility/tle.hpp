@@ -75,6 +75,13 @@ TleParseError parse_tle_lines(const char* name, std::size_t name_len, const char
 TleParseError parse_tle_buffer(const char* data, std::size_t len, Tle* out, std::size_t capacity,
                                std::size_t& count, const TleParseOptions& opt = {});
 
+// Same, but a bad TLE is skipped (never stored) and reported in errors[0..)
+// (at most max_errors kept); parsing goes on. Returns the number of bad TLEs.
+std::size_t parse_tle_buffer_skip_bad(const char* data, std::size_t len, Tle* out,
+                                      std::size_t capacity, std::size_t& count,
+                                      TleParseError* errors, std::size_t max_errors,
+                                      const TleParseOptions& opt = {});
+
 // Formats `t` as two 69-column lines (NUL-terminated, 70 bytes each) with
 // correct checksums. Returns false if a field cannot be represented.
 bool format_tle(const Tle& t, char line1[70], char line2[70]);
