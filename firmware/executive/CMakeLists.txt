@@ -1,0 +1,2 @@
+add_library(bins_executive STATIC executive.cpp)
+target_link_libraries(bins_executive PUBLIC bins_fw_options PRIVATE bins_fw_flight_path)

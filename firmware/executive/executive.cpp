@@ -1,0 +1,359 @@
+#include "bins/executive/executive.hpp"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <limits>
+
+namespace bins {
+
+namespace {
+enum WarnClass : int {
+  kWarnSlip = 0, kWarnOverrun, kWarnReject, kWarnSequence, kWarnSilence, kWarnTx, kWarnInput,
+  kWarnCommand,
+};
+
+std::uint32_t sat32(std::uint64_t v) {
+  return v > 0xFFFFFFFFull ? 0xFFFFFFFFu : static_cast<std::uint32_t>(v);
+}
+}  // namespace
+
+Executive::Executive(const ExecutiveParams& params, const ExecutiveWiring& wiring)
+    : p_(params), w_(wiring) {}
+
+ExecStatus Executive::start() {
+  if (w_.clock == nullptr) return ExecStatus::kNotWired;
+  return start_at(w_.clock->now());
+}
+
+ExecStatus Executive::start_at(hal::MonoNs start_ns) {
+  if (w_.clock == nullptr || w_.gyro == nullptr || w_.output == nullptr || w_.filter == nullptr) {
+    return ExecStatus::kNotWired;
+  }
+  if (!(p_.period_s > 0.0) || p_.max_samples_per_tick < 1 ||
+      p_.max_samples_per_tick > kMaxSamplesPerTick) {
+    return ExecStatus::kBadParams;
+  }
+  period_ns_ = std::llround(p_.period_s * kNsPerS);
+  start_ns_ = start_ns;
+  next_deadline_ = start_ns + period_ns_;
+  started_ = true;
+  if (w_.gyro != nullptr) prev_gyro_ = w_.gyro->counters();
+  return ExecStatus::kOk;
+}
+
+double Executive::to_s(hal::MonoNs t) const {
+  return static_cast<double>(t - start_ns_) / kNsPerS;
+}
+
+void Executive::warn(int cls, hal::MonoNs now, const char* fmt, ...) {
+  if (w_.warnings == nullptr) return;
+  const std::int64_t interval = std::llround(p_.warn_interval_s * kNsPerS);
+  const std::size_t i = static_cast<std::size_t>(cls);
+  if (warned_once_[i] && now - last_warn_ns_[i] < interval) {
+    ++counters_.warnings_suppressed;
+    return;
+  }
+  warned_once_[i] = true;
+  last_warn_ns_[i] = now;
+  char buf[192];
+  va_list ap;
+  va_start(ap, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  w_.warnings->warn(buf);
+}
+
+ExecStatus Executive::tick() {
+  if (!started_) return ExecStatus::kNotStarted;
+  (void)w_.clock->sleep_until(next_deadline_);
+  run_cycle();
+  return ExecStatus::kOk;
+}
+
+void Executive::run_cycle() {
+  hal::Clock& clock = *w_.clock;
+  const hal::MonoNs wake = clock.now();
+  const std::int64_t lateness = wake - next_deadline_;
+  counters_.last_lateness_ns = lateness;
+  if (lateness > counters_.max_lateness_ns) counters_.max_lateness_ns = lateness;
+  ++counters_.ticks;
+  health_ = sticky_;
+  sticky_ = 0;
+  // Missed deadlines are skipped, not replayed: the grid stays start + k*period.
+  std::int64_t advance = 1;
+  if (lateness >= period_ns_) {
+    const std::int64_t missed = lateness / period_ns_;
+    counters_.slips += static_cast<std::uint64_t>(missed);
+    advance += missed;
+    health_ |= health_mask(kHealthSlip);
+    warn(kWarnSlip, wake, "slip: woke %.3f ms late, %lld deadline(s) skipped",
+         static_cast<double>(lateness) / 1e6, static_cast<long long>(missed));
+  }
+  next_deadline_ += advance * period_ns_;
+
+  read_commands(wake);
+  read_discretes();
+  if (!lifted_off_ && !liftoff_pending_ && p_.liftoff_time_s >= 0.0) {
+    const hal::MonoNs trig = start_ns_ + std::llround(p_.liftoff_time_s * kNsPerS);
+    if (wake >= trig) trigger_liftoff(trig);
+  }
+
+  // Drain the gyro input, bounded.
+  sample_this_tick_ = false;
+  hal::GyroSample s;
+  std::uint32_t n = 0;
+  bool more = true;
+  for (; n < p_.max_samples_per_tick; ++n) {
+    const hal::Status st = w_.gyro->poll(s);
+    if (st == hal::Status::kEmpty) { more = false; break; }
+    if (st != hal::Status::kOk) {
+      more = false;
+      ++counters_.input_errors;
+      health_ |= health_mask(kHealthBusDown);
+      warn(kWarnInput, wake, "gyro input: %s", hal::to_string(st));
+      break;
+    }
+    ++counters_.samples_received;
+    process_sample(s);
+  }
+  if (more && n == p_.max_samples_per_tick) ++counters_.drain_limited;
+
+  // Transport-level problems since the last tick.
+  const hal::GyroInputCounters& g = w_.gyro->counters();
+  if (g.bad_crc != prev_gyro_.bad_crc || g.bad_length != prev_gyro_.bad_length ||
+      g.bus_errors != prev_gyro_.bus_errors) {
+    health_ |= health_mask(kHealthTransportError);
+    warn(kWarnInput, wake, "gyro transport errors: crc %llu, dlc %llu, bus %llu (total)",
+         static_cast<unsigned long long>(g.bad_crc), static_cast<unsigned long long>(g.bad_length),
+         static_cast<unsigned long long>(g.bus_errors));
+  }
+  if (g.dropped_overflow != prev_gyro_.dropped_overflow) health_ |= health_mask(kHealthDroppedFrames);
+  prev_gyro_ = g;
+
+  if (!sample_this_tick_) {
+    ++counters_.silent_ticks;
+    ++silent_run_;
+    if (mode_ != Mode::kInit) {
+      // Coast: keep the covariance honest while no data comes in.
+      FilterInput in;
+      in.t_s = to_s(next_deadline_ - advance * period_ns_);
+      in.in_flight = lifted_off_;
+      in.flight_time_s = lifted_off_ ? static_cast<double>(next_deadline_ - advance * period_ns_ - liftoff_ns_) / kNsPerS : 0.0;
+      in.has_measurement = false;
+      (void)w_.filter->step(in);
+    }
+  }
+  update_mode();
+
+  if (w_.flags != nullptr) {
+    bool valid = false;
+    visibility_ = w_.flags->flags(clock.utc_now(), valid);
+    if (!valid) {
+      visibility_ = 0;
+      health_ |= health_mask(kHealthScheduleStale);
+    }
+  }
+  if (!w_.filter->aligned()) health_ |= health_mask(kHealthNotAligned);
+  publish(wake);
+
+  if (w_.discretes != nullptr) {
+    heartbeat_ = !heartbeat_;
+    std::uint64_t word = visibility_;
+    if (heartbeat_) word |= 1ull << hal::kOutHeartbeat;
+    if (mode_ == Mode::kNavigate) word |= 1ull << hal::kOutNavigate;
+    if ((health_ & kHealthFaultMask) == 0) word |= 1ull << hal::kOutHealthy;
+    if (w_.discretes->write_outputs(word) != hal::Status::kOk) ++counters_.output_errors;
+  }
+  if (w_.flags != nullptr) {
+    const std::int64_t budget = period_ns_ / 8;
+    w_.flags->service(clock.utc_now(), budget);
+  }
+
+  const std::int64_t cycle = clock.now() - wake;
+  counters_.last_cycle_ns = cycle;
+  if (cycle > counters_.max_cycle_ns) counters_.max_cycle_ns = cycle;
+  if (cycle > period_ns_) {
+    ++counters_.overruns;
+    sticky_ |= health_mask(kHealthOverrun);
+    warn(kWarnOverrun, wake, "overrun: cycle took %.3f ms", static_cast<double>(cycle) / 1e6);
+  }
+}
+
+void Executive::read_commands(hal::MonoNs now) {
+  if (w_.commands == nullptr) return;
+  hal::CommandEvent ev;
+  for (std::uint32_t i = 0; i < p_.max_commands_per_tick; ++i) {
+    const hal::Status st = w_.commands->poll(ev);
+    if (st != hal::Status::kOk) break;
+    switch (ev.command) {
+      case hal::Command::kLiftoff:
+        if (p_.liftoff_from_command && !lifted_off_ && !liftoff_pending_) {
+          ++counters_.commands_accepted;
+          trigger_liftoff(ev.t_ns);
+        } else {
+          ++counters_.commands_ignored;
+        }
+        break;
+      case hal::Command::kResetToAlign:
+        if (!lifted_off_ && !liftoff_pending_) {
+          ++counters_.commands_accepted;
+          w_.filter->reset();
+          have_seq_ = false;
+          if (mode_ != Mode::kInit) mode_ = Mode::kAlign;
+        } else {
+          ++counters_.commands_ignored;
+          warn(kWarnCommand, now, "reset-to-align ignored: in flight");
+        }
+        break;
+      case hal::Command::kNone:
+        ++counters_.commands_ignored;
+        break;
+    }
+  }
+}
+
+void Executive::read_discretes() {
+  if (w_.discretes == nullptr) return;
+  hal::DiscreteInputs in;
+  if (w_.discretes->read_inputs(in) != hal::Status::kOk) {
+    ++counters_.input_errors;
+    return;
+  }
+  const std::uint32_t rises = in.rises[hal::kInLiftoff];
+  if (rises != liftoff_rises_seen_) {
+    liftoff_rises_seen_ = rises;
+    if (p_.liftoff_from_discrete && !lifted_off_ && !liftoff_pending_) {
+      trigger_liftoff(in.rise_ns[hal::kInLiftoff]);
+    }
+  }
+}
+
+void Executive::trigger_liftoff(hal::MonoNs t_ns) {
+  liftoff_pending_ = true;
+  liftoff_ns_ = t_ns;
+}
+
+void Executive::process_sample(const hal::GyroSample& s) {
+  // Sequence: 8 bits on the wire; compare modulo 256.
+  if (have_seq_) {
+    const std::uint32_t d = (s.seq - last_seq_) & 0xFFu;
+    if (d == 0 || d > 128 || s.t_ns <= last_sample_ns_) {
+      ++counters_.rejected_sequence;
+      ++reject_run_;
+      good_run_ = 0;
+      health_ |= health_mask(kHealthSequenceError);
+      warn(kWarnSequence, s.t_ns, "sample seq %u rejected (%s after %u)", s.seq & 0xFFu,
+           d == 0 ? "duplicate" : "out of order", last_seq_ & 0xFFu);
+      if (w_.observer != nullptr) w_.observer->on_sample(s, StepResult::kRejectedInvalid);
+      return;
+    }
+    if (d > 1) {
+      counters_.sequence_gaps += d - 1;
+      health_ |= health_mask(kHealthSequenceError);
+    }
+  }
+  have_seq_ = true;
+  last_seq_ = s.seq;
+  last_sample_ns_ = s.t_ns;
+
+  bool valid = true;
+  for (double v : s.rate_dps) valid = valid && std::isfinite(v) && std::abs(v) <= p_.max_abs_rate_dps;
+
+  if (liftoff_pending_ && s.t_ns >= liftoff_ns_) {
+    liftoff_pending_ = false;
+    lifted_off_ = true;
+    w_.filter->on_liftoff(to_s(liftoff_ns_));
+  }
+
+  FilterInput in;
+  in.t_s = to_s(s.t_ns);
+  in.in_flight = lifted_off_;
+  in.flight_time_s = lifted_off_ ? static_cast<double>(s.t_ns - liftoff_ns_) / kNsPerS : 0.0;
+  StepResult r = StepResult::kRejectedInvalid;
+  if (valid) {
+    in.z_dps = Vec3(s.rate_dps[0], s.rate_dps[1], s.rate_dps[2]);
+    r = w_.filter->step(in);
+  }
+  if (w_.filter->reopened_last_step()) health_ |= health_mask(kHealthFilterReopened);
+  switch (r) {
+    case StepResult::kAccepted:
+      ++counters_.samples_accepted;
+      sample_this_tick_ = true;
+      newest_sample_ns_ = s.t_ns;
+      silent_run_ = 0;
+      reject_run_ = 0;
+      ++good_run_;
+      if (mode_ == Mode::kInit) mode_ = lifted_off_ ? Mode::kNavigate : Mode::kAlign;
+      break;
+    case StepResult::kRejectedGate:
+      ++counters_.rejected_gate;
+      ++reject_run_;
+      good_run_ = 0;
+      health_ |= health_mask(kHealthOutlierRejected);
+      warn(kWarnReject, s.t_ns, "sample seq %u rejected by the innovation gate", s.seq & 0xFFu);
+      break;
+    case StepResult::kRejectedInvalid:
+    case StepResult::kPredictOnly:
+      ++counters_.rejected_invalid;
+      ++reject_run_;
+      good_run_ = 0;
+      health_ |= health_mask(kHealthInvalidSample);
+      warn(kWarnReject, s.t_ns, "sample seq %u invalid (non-finite or beyond %.0f deg/s)",
+           s.seq & 0xFFu, p_.max_abs_rate_dps);
+      if (!valid) {
+        // The filter never saw it: still advance the prediction by one step.
+        in.has_measurement = false;
+        (void)w_.filter->step(in);
+      }
+      break;
+  }
+  if (w_.observer != nullptr) w_.observer->on_sample(s, r);
+}
+
+void Executive::update_mode() {
+  if (mode_ == Mode::kInit) return;
+  const bool silent = silent_run_ >= p_.silence_limit_samples;
+  const bool rejecting = reject_run_ >= p_.reject_limit_samples;
+  if (silent) health_ |= health_mask(kHealthSensorSilent);
+  if (rejecting) health_ |= health_mask(kHealthRejecting);
+  if (!degraded_ && (silent || rejecting)) {
+    degraded_ = true;
+    ++counters_.degraded_entries;
+    warn(kWarnSilence, w_.clock->now(), "DEGRADED: %s", silent ? "sensor silent" : "persistent rejections");
+  } else if (degraded_ && !silent && !rejecting && good_run_ >= p_.recover_good_samples) {
+    degraded_ = false;
+  }
+  const Mode base = lifted_off_ ? Mode::kNavigate : Mode::kAlign;
+  mode_ = degraded_ ? Mode::kDegraded : base;
+}
+
+void Executive::publish(hal::MonoNs now) {
+  hal::EstimateMessage& m = last_msg_;
+  m.t_ns = sample_this_tick_ ? newest_sample_ns_ : now;
+  m.tick = static_cast<std::uint32_t>(counters_.ticks);
+  m.flight_time_s = lifted_off_ ? static_cast<double>(m.t_ns - liftoff_ns_) / kNsPerS
+                                : std::numeric_limits<double>::quiet_NaN();
+  const Vec3 x = w_.filter->rate_dps();
+  const Vec3 sg = w_.filter->sigma_dps();
+  for (int i = 0; i < 3; ++i) {
+    m.rate_dps[static_cast<std::size_t>(i)] = x[i];
+    m.sigma_dps[static_cast<std::size_t>(i)] = sg[i];
+  }
+  m.mode = static_cast<std::uint8_t>(mode_);
+  m.health = health_;
+  m.visibility = visibility_;
+  m.slips = sat32(counters_.slips);
+  m.overruns = sat32(counters_.overruns);
+  m.rejected_samples = sat32(counters_.rejected_total());
+  m.dropped_frames = sat32(w_.gyro->counters().dropped_overflow);
+  m.has_sample = sample_this_tick_;
+  const hal::Status st = w_.output->publish(m);
+  if (st != hal::Status::kOk) {
+    ++counters_.publish_errors;
+    sticky_ |= health_mask(kHealthTxError);
+    warn(kWarnTx, now, "publish failed: %s", hal::to_string(st));
+  }
+}
+
+}  // namespace bins

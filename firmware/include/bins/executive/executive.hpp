@@ -1,0 +1,167 @@
+#pragma once
+// The 25 Hz executive: a fixed-rate loop on the HAL clock with absolute
+// deadlines. Per tick it (1) sleeps to the next deadline, (2) reads commands
+// and discretes (lift-off, reset-to-align), (3) drains the gyro input
+// (bounded by max_samples_per_tick), validates every sample (finite, range,
+// sequence) and feeds it to the filter, (4) publishes exactly one estimate
+// (rates, 1-sigma, mode, health, counters) and the discrete outputs, then
+// (5) gives the flag source a bounded slice of background work.
+//
+// Modes: INIT -> ALIGN (first good sample) -> NAVIGATE (lift-off);
+// ALIGN/NAVIGATE -> DEGRADED on silence (silence_limit_samples ticks without a
+// valid sample) or persistent rejection (reject_limit_samples in a row), back
+// after recover_good_samples consecutive good samples.
+//
+// Timing: deadlines are start + k*period (never accumulated from wake-up
+// times). A wake-up later than one period skips the missed deadlines and
+// counts them as slips; a cycle longer than the period is an overrun.
+//
+// Ownership: all collaborators are wired once at construction and outlive
+// the executive. No heap, no exceptions; tick() is bounded.
+#include <array>
+#include <cstdint>
+
+#include "bins/config/params.hpp"
+#include "bins/core/mode.hpp"
+#include "bins/estimation/rate_filter.hpp"
+#include "bins/executive/flag_source.hpp"
+#include "bins/hal/clock.hpp"
+#include "bins/hal/command_input.hpp"
+#include "bins/hal/discrete_io.hpp"
+#include "bins/hal/estimate_output.hpp"
+#include "bins/hal/gyro_input.hpp"
+
+namespace bins {
+
+// Receives rate-limited human-readable warnings (stderr in bins-fw).
+class WarningSink {
+ public:
+  virtual ~WarningSink() = default;
+  virtual void warn(const char* message) = 0;  // must not block for long
+};
+
+// Observer of every sample the executive processes (sim recorders, tests).
+class SampleObserver {
+ public:
+  virtual ~SampleObserver() = default;
+  virtual void on_sample(const hal::GyroSample& s, StepResult r) = 0;
+};
+
+struct ExecutiveCounters {
+  std::uint64_t ticks = 0;
+  std::uint64_t slips = 0;            // deadlines missed (ticks skipped)
+  std::uint64_t overruns = 0;         // cycles longer than the period
+  std::uint64_t samples_received = 0; // everything the gyro input returned
+  std::uint64_t samples_accepted = 0;
+  std::uint64_t rejected_invalid = 0; // non-finite / out of range
+  std::uint64_t rejected_gate = 0;    // filter innovation gate
+  std::uint64_t rejected_sequence = 0;  // duplicate / out of order
+  std::uint64_t sequence_gaps = 0;    // samples missing by sequence number
+  std::uint64_t drain_limited = 0;    // ticks that left samples queued (bound hit)
+  std::uint64_t silent_ticks = 0;
+  std::uint64_t degraded_entries = 0;
+  std::uint64_t publish_errors = 0;
+  std::uint64_t output_errors = 0;    // discrete write failures
+  std::uint64_t input_errors = 0;     // gyro/discrete/command read errors
+  std::uint64_t commands_accepted = 0;
+  std::uint64_t commands_ignored = 0; // valid but not applicable (e.g. reset in flight)
+  std::uint64_t warnings_suppressed = 0;
+  std::int64_t max_cycle_ns = 0;      // longest tick (wake-up to end of work)
+  std::int64_t max_lateness_ns = 0;   // worst wake-up lateness
+  std::int64_t last_lateness_ns = 0;
+  std::int64_t last_cycle_ns = 0;
+  std::uint64_t rejected_total() const {
+    return rejected_invalid + rejected_gate + rejected_sequence;
+  }
+};
+
+struct ExecutiveWiring {
+  hal::Clock* clock = nullptr;            // required
+  hal::GyroInput* gyro = nullptr;         // required
+  hal::EstimateOutput* output = nullptr;  // required
+  RateFilter* filter = nullptr;           // required
+  hal::CommandInput* commands = nullptr;  // optional
+  hal::DiscreteIo* discretes = nullptr;   // optional
+  FlagSource* flags = nullptr;            // optional
+  WarningSink* warnings = nullptr;        // optional
+  SampleObserver* observer = nullptr;     // optional
+};
+
+enum class ExecStatus : std::uint8_t { kOk = 0, kNotWired = 1, kBadParams = 2, kNotStarted = 3 };
+
+class Executive {
+ public:
+  static constexpr std::uint32_t kMaxSamplesPerTick = 64;
+
+  Executive(const ExecutiveParams& params, const ExecutiveWiring& wiring);
+
+  // Validates wiring/params and fixes the time origin (power-on reference,
+  // `start_ns`, default clock.now()); the first deadline is start + period.
+  ExecStatus start();
+  ExecStatus start_at(hal::MonoNs start_ns);
+  // One full tick: sleep to the next deadline, then run_cycle().
+  ExecStatus tick();
+  // The work of one tick without the sleep (used by tick(); tests may call it).
+  void run_cycle();
+
+  // Moves the whole deadline grid by `delta_ns` (phase lock to the sensor).
+  void shift_phase(std::int64_t delta_ns) { next_deadline_ += delta_ns; }
+  hal::MonoNs next_deadline() const { return next_deadline_; }
+  hal::MonoNs start_ns() const { return start_ns_; }
+
+  Mode mode() const { return mode_; }
+  bool in_flight() const { return lifted_off_; }
+  hal::MonoNs liftoff_ns() const { return liftoff_ns_; }
+  std::uint32_t health() const { return health_; }
+  const ExecutiveCounters& counters() const { return counters_; }
+  const hal::EstimateMessage& last_published() const { return last_msg_; }
+  std::int64_t period_ns() const { return period_ns_; }
+
+ private:
+  void read_commands(hal::MonoNs now);
+  void read_discretes();
+  void trigger_liftoff(hal::MonoNs t_ns);
+  void process_sample(const hal::GyroSample& s);
+  void update_mode();
+  void publish(hal::MonoNs now);
+  void warn(int cls, hal::MonoNs now, const char* fmt, ...) __attribute__((format(printf, 4, 5)));
+  double to_s(hal::MonoNs t) const;
+
+  ExecutiveParams p_;
+  ExecutiveWiring w_;
+  std::int64_t period_ns_ = 0;
+  bool started_ = false;
+  hal::MonoNs start_ns_ = 0;
+  hal::MonoNs next_deadline_ = 0;
+
+  Mode mode_ = Mode::kInit;
+  bool lifted_off_ = false;          // lift-off applied to the filter
+  bool liftoff_pending_ = false;     // lift-off known, waiting for the first sample at/after it
+  hal::MonoNs liftoff_ns_ = 0;
+  std::uint32_t liftoff_rises_seen_ = 0;
+
+  bool have_seq_ = false;
+  std::uint32_t last_seq_ = 0;
+  hal::MonoNs last_sample_ns_ = 0;
+  std::uint32_t silent_run_ = 0;   // ticks in a row without a valid sample
+  std::uint32_t reject_run_ = 0;   // rejections in a row
+  std::uint32_t good_run_ = 0;     // accepted in a row
+  bool degraded_ = false;
+  bool heartbeat_ = false;
+
+  std::uint32_t health_ = 0;       // this tick's bits
+  std::uint32_t sticky_ = 0;       // bits carried into the next tick (tx error, overrun)
+  bool sample_this_tick_ = false;
+  hal::MonoNs newest_sample_ns_ = 0;
+  std::uint32_t visibility_ = 0;
+
+  static constexpr int kWarnClasses = 8;
+  std::array<hal::MonoNs, kWarnClasses> last_warn_ns_{};
+  std::array<bool, kWarnClasses> warned_once_{};
+
+  hal::GyroInputCounters prev_gyro_{};
+  ExecutiveCounters counters_{};
+  hal::EstimateMessage last_msg_{};
+};
+
+}  // namespace bins

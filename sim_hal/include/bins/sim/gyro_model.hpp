@@ -1,0 +1,51 @@
+#pragma once
+// Truth and rate-gyro error model of the paper (Manoilenko & Tikhonov 2012,
+// eq. 1, 3-4, Table 1-2): Z = (I + H0) X + dOmega + domega/sqrt(t) + r.
+// One object per simulated sensor; start_run() draws the per-run constants
+// (scale factor, non-orthogonality, bias, random drift) from the seed, then
+// sample() is called once per sample, in time order. Deterministic: the same
+// (seed, run) gives the same bits on every platform with IEEE doubles.
+// No heap after construction.
+#include <cstdint>
+#include <random>
+
+#include "bins/config/params.hpp"
+#include "bins/core/types.hpp"
+#include "bins/estimation/flight_program.hpp"
+
+namespace bins::sim {
+
+struct GyroTruthSample {
+  double t_s = 0.0;            // time since power-on, s
+  double flight_time_s = 0.0;  // time from lift-off, s (negative on the pad)
+  Vec3 truth_dps = Vec3::Zero();     // true rate, instrument axes
+  Vec3 measured_dps = Vec3::Zero();  // gyro output
+};
+
+class GyroModel {
+ public:
+  // pad_s = sim.pad_s: lift-off happens at power-on time pad_s.
+  GyroModel(const SimParams& sim, const FlightProgram& program);
+  // Draws the constant error terms for run `run` of seed `seed` and resets
+  // the truth random walk. Must be called before the first sample().
+  void start_run(std::uint64_t seed, std::uint32_t run);
+  // Next sample at power-on time t_s (strictly increasing between calls).
+  GyroTruthSample sample(double t_s);
+
+  // The drawn constants of the current run (for tests, consider analysis).
+  const Mat3& h0() const { return h0_; }
+  const Vec3& bias_dps() const { return bias_dps_; }
+  const Vec3& drift_deg_per_sqrt_s() const { return drift_; }
+
+ private:
+  SimParams sim_;
+  FlightProgram program_;
+  std::mt19937_64 rng_;
+  Mat3 h0_ = Mat3::Zero();
+  Vec3 bias_dps_ = Vec3::Zero();
+  Vec3 drift_ = Vec3::Zero();
+  Vec3 walk_dps_ = Vec3::Zero();
+  double last_t_s_ = -1.0;
+};
+
+}  // namespace bins::sim

@@ -1,0 +1,91 @@
+#include "bins/sim/gyro_model.hpp"
+
+#include <cmath>
+
+namespace bins::sim {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+// The drift term domega/sqrt(t) is singular at t = 0; the sensor's first
+// output comes one sample period after its time origin, so t is clamped to it.
+constexpr double kMinDriftTimeS = 0.04;
+
+// Marsaglia polar method on raw mt19937_64 output: unlike
+// std::normal_distribution its sequence is the same on every standard library.
+double gauss(std::mt19937_64& rng) {
+  for (;;) {
+    const double u = 2.0 * (static_cast<double>(rng() >> 11) * 0x1.0p-53) - 1.0;
+    const double v = 2.0 * (static_cast<double>(rng() >> 11) * 0x1.0p-53) - 1.0;
+    const double s = u * u + v * v;
+    if (s > 0.0 && s < 1.0) return u * std::sqrt(-2.0 * std::log(s) / s);
+  }
+}
+
+double draw(std::mt19937_64& rng, double sigma, bool truncate) {
+  for (;;) {
+    const double g = gauss(rng);
+    if (!truncate || std::abs(g) <= 3.0) return sigma * g;
+  }
+}
+}  // namespace
+
+GyroModel::GyroModel(const SimParams& sim, const FlightProgram& program)
+    : sim_(sim), program_(program) {}
+
+void GyroModel::start_run(std::uint64_t seed, std::uint32_t run) {
+  // Distinct, well-mixed stream per (seed, run).
+  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                    run, 0x42494e53u};
+  rng_.seed(seq);
+  const SimErrorModelParams& e = sim_.error_model;
+  const bool tr = e.truncate_at_3sigma;
+  const double sa = e.misalignment_units == AngleUnits::kRadians
+                        ? e.misalignment_sigma_deg * kPi / 180.0
+                        : e.misalignment_sigma_deg;
+  Vec3 mu;
+  for (int i = 0; i < 3; ++i) mu[i] = draw(rng_, e.scale_factor_sigma, tr);
+  const double a_xy = draw(rng_, sa, tr), a_xz = draw(rng_, sa, tr), a_yx = draw(rng_, sa, tr);
+  const double a_yz = draw(rng_, sa, tr), a_zx = draw(rng_, sa, tr), a_zy = draw(rng_, sa, tr);
+  // eq. 3 sign pattern
+  h0_ << mu[0], a_xy, -a_xz,
+         -a_yx, mu[1], a_yz,
+         a_zx, -a_zy, mu[2];
+  const double drift_sigma = e.random_drift_deg_per_sqrt_h / 60.0;  // deg/sqrt(h) -> deg/sqrt(s)
+  for (int i = 0; i < 3; ++i) bias_dps_[i] = draw(rng_, e.bias_sigma_dps, tr);
+  for (int i = 0; i < 3; ++i) drift_[i] = draw(rng_, drift_sigma, tr);
+  walk_dps_.setZero();
+  last_t_s_ = -1.0;
+}
+
+GyroTruthSample GyroModel::sample(double t_s) {
+  const SimErrorModelParams& e = sim_.error_model;
+  GyroTruthSample s;
+  s.t_s = t_s;
+  s.flight_time_s = t_s - sim_.pad_s;
+  const bool in_flight = s.flight_time_s >= 0.0;
+  if (in_flight && e.truth_process_noise_dps2 > 0.0) {
+    const double q = std::sqrt(e.truth_process_noise_dps2);
+    for (int i = 0; i < 3; ++i) walk_dps_[i] += draw(rng_, q, e.truncate_at_3sigma);
+  }
+  s.truth_dps = in_flight ? Vec3(program_.nominal_rate_dps(s.flight_time_s) + walk_dps_)
+                          : sim_.earth_rate_dps;
+
+  double t_drift = t_s;
+  if (e.drift_time_origin == DriftTimeOrigin::kLiftoff) {
+    t_drift = in_flight ? s.flight_time_s : t_s;
+  } else if (e.drift_time_origin == DriftTimeOrigin::kStageStart) {
+    const int st = program_.stage_at(s.flight_time_s);
+    t_drift = (in_flight && st >= 0)
+                  ? s.flight_time_s - program_.stages[static_cast<std::size_t>(st)].start_s
+                  : t_s;
+  }
+  t_drift = std::max(t_drift, kMinDriftTimeS);
+
+  Vec3 noise;
+  for (int i = 0; i < 3; ++i) noise[i] = draw(rng_, e.noise_sigma_dps, e.truncate_at_3sigma);
+  s.measured_dps = s.truth_dps + h0_ * s.truth_dps + bias_dps_ + drift_ / std::sqrt(t_drift) + noise;
+  last_t_s_ = t_s;
+  return s;
+}
+
+}  // namespace bins::sim
