@@ -101,6 +101,7 @@ void Executive::run_cycle() {
 
   // Drain the gyro input, bounded.
   sample_this_tick_ = false;
+  stepped_this_tick_ = false;
   hal::GyroSample s;
   std::uint32_t n = 0;
   bool more = true;
@@ -131,9 +132,12 @@ void Executive::run_cycle() {
   if (g.dropped_overflow != prev_gyro_.dropped_overflow) health_ |= health_mask(kHealthDroppedFrames);
   prev_gyro_ = g;
 
-  if (!sample_this_tick_) {
+  if (n == 0) {
     ++counters_.silent_ticks;
     ++silent_run_;
+    good_run_ = 0;
+  }
+  if (!stepped_this_tick_) {
     if (mode_ != Mode::kInit) {
       // Coast: keep the covariance honest while no data comes in.
       FilterInput in;
@@ -271,9 +275,11 @@ void Executive::process_sample(const hal::GyroSample& s) {
   in.in_flight = lifted_off_;
   in.flight_time_s = lifted_off_ ? static_cast<double>(s.t_ns - liftoff_ns_) / kNsPerS : 0.0;
   StepResult r = StepResult::kRejectedInvalid;
+  silent_run_ = 0;
   if (valid) {
     in.z_dps = Vec3(s.rate_dps[0], s.rate_dps[1], s.rate_dps[2]);
     r = w_.filter->step(in);
+    stepped_this_tick_ = true;
   }
   if (w_.filter->reopened_last_step()) health_ |= health_mask(kHealthFilterReopened);
   switch (r) {
@@ -281,7 +287,6 @@ void Executive::process_sample(const hal::GyroSample& s) {
       ++counters_.samples_accepted;
       sample_this_tick_ = true;
       newest_sample_ns_ = s.t_ns;
-      silent_run_ = 0;
       reject_run_ = 0;
       ++good_run_;
       if (mode_ == Mode::kInit) mode_ = lifted_off_ ? Mode::kNavigate : Mode::kAlign;
@@ -305,6 +310,7 @@ void Executive::process_sample(const hal::GyroSample& s) {
         // The filter never saw it: still advance the prediction by one step.
         in.has_measurement = false;
         (void)w_.filter->step(in);
+        stepped_this_tick_ = true;
       }
       break;
   }

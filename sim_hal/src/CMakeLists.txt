@@ -1,3 +1,14 @@
-add_library(bins_sim_hal STATIC gyro_model.cpp sim_gyro_input.cpp)
+add_library(bins_sim_hal STATIC gyro_model.cpp sim_gyro_input.cpp replay_csv.cpp)
 target_include_directories(bins_sim_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
 target_link_libraries(bins_sim_hal PUBLIC bins_fw_options bins_hal_api)
+
+# Allocation counter (object library: its operator new/malloc must win over libc's).
+# Not compatible with sanitizers, which interpose malloc themselves.
+if(NOT BINS_SANITIZE)
+  add_library(bins_alloc_hook OBJECT alloc_hook.cpp)
+  target_include_directories(bins_alloc_hook PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
+  target_link_libraries(bins_alloc_hook PRIVATE bins_warnings)
+else()
+  add_library(bins_alloc_hook OBJECT alloc_hook_stub.cpp)
+  target_include_directories(bins_alloc_hook PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
+endif()

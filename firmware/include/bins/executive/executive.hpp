@@ -8,8 +8,8 @@
 // (5) gives the flag source a bounded slice of background work.
 //
 // Modes: INIT -> ALIGN (first good sample) -> NAVIGATE (lift-off);
-// ALIGN/NAVIGATE -> DEGRADED on silence (silence_limit_samples ticks without a
-// valid sample) or persistent rejection (reject_limit_samples in a row), back
+// ALIGN/NAVIGATE -> DEGRADED on silence (silence_limit_samples ticks without
+// any sample) or persistent rejection (reject_limit_samples in a row), back
 // after recover_good_samples consecutive good samples.
 //
 // Timing: deadlines are start + k*period (never accumulated from wake-up
@@ -143,7 +143,7 @@ class Executive {
   bool have_seq_ = false;
   std::uint32_t last_seq_ = 0;
   hal::MonoNs last_sample_ns_ = 0;
-  std::uint32_t silent_run_ = 0;   // ticks in a row without a valid sample
+  std::uint32_t silent_run_ = 0;   // ticks in a row without any sample
   std::uint32_t reject_run_ = 0;   // rejections in a row
   std::uint32_t good_run_ = 0;     // accepted in a row
   bool degraded_ = false;
@@ -151,7 +151,8 @@ class Executive {
 
   std::uint32_t health_ = 0;       // this tick's bits
   std::uint32_t sticky_ = 0;       // bits carried into the next tick (tx error, overrun)
-  bool sample_this_tick_ = false;
+  bool sample_this_tick_ = false;   // an accepted sample was folded in
+  bool stepped_this_tick_ = false;  // the filter was stepped (predicted) this tick
   hal::MonoNs newest_sample_ns_ = 0;
   std::uint32_t visibility_ = 0;
 

@@ -1,0 +1,11 @@
+add_library(bins_sim_mc STATIC monte_carlo.cpp sim_report.cpp)
+target_include_directories(bins_sim_mc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bins_sim_mc PUBLIC bins_sim_hal bins_executive bins_filter_bank bins_warnings)
+
+add_executable(bins-sim bins_sim.cpp $<TARGET_OBJECTS:bins_alloc_hook>)
+target_link_libraries(bins-sim PRIVATE bins_sim_mc bins_config bins_cli11 bins_warnings)
+
+add_executable(bins-replay bins_replay.cpp $<TARGET_OBJECTS:bins_alloc_hook>)
+target_link_libraries(bins-replay PRIVATE bins_sim_mc bins_config bins_cli11 bins_warnings)
+
+install(TARGETS bins-sim bins-replay RUNTIME DESTINATION bin)

@@ -1,0 +1,4 @@
+add_executable(bins_executive_test executive_test.cpp)
+target_include_directories(bins_executive_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bins_executive_test PRIVATE bins_executive bins_sim_hal bins_test_main)
+gtest_discover_tests(bins_executive_test DISCOVERY_MODE PRE_TEST)
