@@ -1,0 +1,168 @@
+// Config loader: every error path names the key (and line), nothing is half-applied.
+#include "bins/config/config_loader.hpp"
+
+#include <gtest/gtest.h>
+
+namespace bins {
+namespace {
+
+ConfigResult load(const std::string& text, Params& p) { return load_config_string(text, "t.toml", p); }
+
+TEST(Config, ShippedDefaultFileLoadsAndMatchesBuiltInDefaults) {
+  Params p;
+  p.executive.period_s = 0.5;  // must be overwritten
+  ConfigResult r = load_config_file(BINS_DEFAULT_CONFIG, p);
+  ASSERT_TRUE(r.ok) << r.error;
+  Params d;
+  EXPECT_EQ(p.filter.kind, d.filter.kind);
+  EXPECT_DOUBLE_EQ(p.filter.paper.process_noise_dps2, 0.36e-13);
+  EXPECT_DOUBLE_EQ(p.filter.paper.measurement_noise_dps2, 0.04);
+  EXPECT_DOUBLE_EQ(p.filter.paper.initial_variance_dps2, 0.225e-3);
+  EXPECT_DOUBLE_EQ(p.executive.period_s, 0.04);
+  ASSERT_EQ(p.program.num_stages, 3u);
+  EXPECT_DOUBLE_EQ(p.program.stages[1].start_s, 110.0);
+  EXPECT_DOUBLE_EQ(p.program.stages[2].rate_dps.z(), 0.1);
+  EXPECT_DOUBLE_EQ(p.program.end_s, 1029.0);
+}
+
+TEST(Config, EmptyFileGivesDefaults) {
+  Params p;
+  ASSERT_TRUE(load("", p).ok);
+  EXPECT_EQ(p.program.num_stages, 3u);
+}
+
+TEST(Config, PaperKeysAsFixedByTheIssue) {
+  Params p;
+  ConfigResult r = load(R"(
+[filter]
+kind = "paper"
+[filter.paper]
+process_noise_dps2 = 1e-10
+measurement_noise_dps2 = 0.05
+initial_variance_dps2 = 0.001
+initial_rate_dps = [0.1, 0.2, -0.59]
+measurement_matrix = "calibrated"
+restart_at_stage = true
+)", p);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(p.filter.kind, FilterKind::kPaper);
+  EXPECT_EQ(p.filter.paper.measurement_matrix, MeasurementMatrix::kCalibrated);
+  EXPECT_TRUE(p.filter.paper.restart_at_stage);
+  EXPECT_DOUBLE_EQ(p.filter.paper.initial_rate_dps.z(), -0.59);
+}
+
+TEST(Config, UnknownKeyIsNamedWithItsLine) {
+  Params p;
+  ConfigResult r = load("[executive]\nperiod_s = 0.04\nperiod_ms = 40\n", p);
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("executive.period_ms"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("unknown key"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("t.toml:3"), std::string::npos) << r.error;
+}
+
+TEST(Config, UnknownSectionIsRejected) {
+  Params p;
+  ConfigResult r = load("[filtre]\nkind = \"paper\"\n", p);
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("'filtre'"), std::string::npos) << r.error;
+}
+
+TEST(Config, OutOfRangeNamesKeyValueAndRange) {
+  Params p;
+  ConfigResult r = load("[filter.paper]\nmeasurement_noise_dps2 = -1.0\n", p);
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("filter.paper.measurement_noise_dps2"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("out of range"), std::string::npos) << r.error;
+}
+
+TEST(Config, ZeroWhereStrictlyPositiveIsRequired) {
+  Params p;
+  ConfigResult r = load("[filter.paper]\ninitial_variance_dps2 = 0\n", p);
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("must be > 0"), std::string::npos) << r.error;
+}
+
+TEST(Config, WrongTypes) {
+  const char* cases[] = {
+      "[executive]\nperiod_s = \"fast\"\n",
+      "[executive]\nmax_samples_per_tick = 2.5\n",
+      "[executive]\nliftoff_from_command = 1\n",
+      "[filter.paper]\ninitial_rate_dps = [0.0, 0.0]\n",
+      "[filter]\nkind = \"kalman\"\n",
+      "filter = 3\n",
+      "[calibration]\nmatrix = [[1,0,0],[0,1,0]]\n",
+  };
+  for (const char* c : cases) {
+    Params p;
+    ConfigResult r = load(c, p);
+    EXPECT_FALSE(r.ok) << c;
+    EXPECT_NE(r.error.find("key '"), std::string::npos) << r.error;
+  }
+}
+
+TEST(Config, SyntaxErrorHasLineAndColumn) {
+  Params p;
+  ConfigResult r = load("[executive]\nperiod_s = = 1\n", p);
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("t.toml:2"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("syntax"), std::string::npos) << r.error;
+}
+
+TEST(Config, FailureLeavesOutputUntouched) {
+  Params p;
+  p.executive.period_s = 0.123;
+  ConfigResult r = load("[executive]\nperiod_s = 0.05\nsilence_limit_samples = 0\n", p);
+  ASSERT_FALSE(r.ok);
+  EXPECT_DOUBLE_EQ(p.executive.period_s, 0.123);
+}
+
+TEST(Config, ProgramTable) {
+  Params p;
+  ConfigResult r = load(R"(
+[program]
+end_s = 50.0
+[[program.stage]]
+start_s = 0.0
+rate_dps = [0.0, 0.0, -1.0]
+[[program.stage]]
+start_s = 20.0
+rate_dps = [0.5, 0.0, 0.0]
+)", p);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(p.program.num_stages, 2u);
+  EXPECT_DOUBLE_EQ(p.program.nominal_rate_dps(25.0).x(), 0.5);
+  EXPECT_EQ(p.program.stage_at(-1.0), -1);
+}
+
+TEST(Config, ProgramErrors) {
+  const char* cases[] = {
+      "[program]\nend_s = 10.0\n",  // no stages
+      "[program]\nend_s = 10.0\n[[program.stage]]\nstart_s = 1.0\nrate_dps = [0,0,0]\n",  // not at 0
+      "[program]\nend_s = 10.0\n[[program.stage]]\nstart_s = 0.0\n[[program.stage]]\nstart_s = 0.0\n",
+      "[program]\n[[program.stage]]\nstart_s = 0.0\n",  // no end
+      "[program]\nend_s = 10.0\n[[program.stage]]\nrate_dps = [0,0,0]\n",  // no start
+  };
+  for (const char* c : cases) {
+    Params p;
+    ConfigResult r = load(c, p);
+    EXPECT_FALSE(r.ok) << c;
+    EXPECT_NE(r.error.find("program"), std::string::npos) << r.error;
+  }
+}
+
+TEST(Config, SingularCalibrationRejected) {
+  Params p;
+  ConfigResult r = load("[calibration]\nmatrix = [[1,0,0],[0,0,0],[0,0,1]]\n", p);
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("singular"), std::string::npos) << r.error;
+}
+
+TEST(Config, MissingFile) {
+  Params p;
+  ConfigResult r = load_config_file("/nonexistent/x.toml", p);
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("cannot open"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace bins

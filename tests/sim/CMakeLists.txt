@@ -1,0 +1,3 @@
+add_executable(bins_sim_test replay_csv_test.cpp gyro_model_test.cpp)
+target_link_libraries(bins_sim_test PRIVATE bins_sim_hal bins_test_main)
+gtest_discover_tests(bins_sim_test DISCOVERY_MODE PRE_TEST)
