@@ -14,6 +14,11 @@ enum class MeasurementMatrix : std::uint8_t {
   kCalibrated = 1,  // filter uses H = calibration.matrix (I + known H0)
 };
 
+// When the paper's filter takes its first sample (the paper is silent):
+// kPowerOn: from the first gyro sample (on the pad); kLiftoff: samples before
+// lift-off are ignored and x(0), P0 are applied at lift-off.
+enum class PaperFilterStart : std::uint8_t { kPowerOn = 0, kLiftoff = 1 };
+
 struct PaperFilterParams {
   double process_noise_dps2 = 0.36e-13;     // qe
   double measurement_noise_dps2 = 0.04;     // re
@@ -21,18 +26,29 @@ struct PaperFilterParams {
   Vec3 initial_rate_dps = Vec3::Zero();     // x(0)
   MeasurementMatrix measurement_matrix = MeasurementMatrix::kIdentity;
   bool restart_at_stage = false;            // x <- program rate, P <- P0 at each stage start
+  PaperFilterStart start = PaperFilterStart::kPowerOn;  // when the paper filter begins
 };
 
-// Flight filter (rate + bias per axis, program as known input). Fields are
-// defined by the estimation module; see flight_filter.hpp for meanings.
+// Flight filter (rate + bias + drift per axis, program as known input) and its
+// agnostic variant. Meanings and the measured defaults: flight_filter.hpp.
 struct FlightFilterParams {
-  double measurement_noise_dps2 = 0.04;     // white noise variance per sample
-  double bias_sigma_dps = 0.015;            // prior on turn-on bias
-  double rate_process_noise_dps2 = 1e-8;    // deviation from program per step
-  double gate_chi2 = 16.27;                 // 3-dof chi-square gate (p = 0.999)
+  double measurement_noise_dps2 = 0.04;     // white noise variance per sample (re)
+  double bias_sigma_dps = 0.015;            // prior on turn-on bias (Domega)
+  double drift_sigma_deg_per_sqrt_s = 0.07; // prior on domega (4.2 deg/sqrt(h)); 0 = not estimated
+  double drift_time_floor_s = 0.04;         // 1/sqrt(t) uses max(t, floor), t from power-on
+  double bias_process_noise_dps2 = 0.0;     // bias random walk per sample
+  double rate_process_noise_dps2 = 1e-8;    // deviation from program per sample (flight)
+  double stage_step_sigma_dps = 0.0;        // program mode: extra 1-sigma at each program event
+  double liftoff_rate_sigma_dps = 1.0;      // agnostic: rate 1-sigma opened at lift-off
+  double gate_chi2 = 30.0;                  // 3-dof chi-square innovation gate
   double scale_factor_sigma = 0.01;         // consider term: scale-factor instability
   double misalignment_sigma_rad = 0.25 * 3.14159265358979323846 / 180.0;  // consider term
-  double step_threshold = 25.0;             // agnostic: GLR/CUSUM detection threshold
+  double step_threshold = 25.0;             // agnostic: per-axis GLR threshold (chi2, 1 dof)
+  double glr_clip_sigma = 4.0;              // agnostic: innovations clipped at this many sigma in the GLR
+  double max_abs_rate_dps = 2000.0;         // |z| beyond this is invalid input
+  double max_variance_dps2 = 100.0;         // covariance diagonal bound
+  double align_bias_sigma_dps = 0.01;       // aligned() once every bias 1-sigma is below this
+  Vec3 earth_rate_dps = Vec3::Zero();       // true rate on the pad (Earth-rate projection)
 };
 
 struct FilterParams {

@@ -49,6 +49,16 @@ struct FilterCounters {
   std::uint64_t steps_detected = 0;     // agnostic: detected rate steps
 };
 
+// Agnostic filter: the last rate step detected from the innovations (the
+// detection delay of a staging is detected_t_s minus the true event time).
+struct StepDetection {
+  std::uint64_t count = 0;     // detections since reset()
+  double detected_t_s = -1.0;  // sample time (since power-on) of the last detection, s
+  double change_t_s = -1.0;    // estimated time of the step itself (ML change point), s
+  int axis = -1;               // axis of the last detection
+  double step_dps = 0.0;       // estimated step on that axis, deg/s
+};
+
 class RateFilter {
  public:
   virtual ~RateFilter() = default;
@@ -67,6 +77,8 @@ class RateFilter {
   // True if the last step re-opened the covariance (restart / step detection).
   virtual bool reopened_last_step() const = 0;
   virtual const FilterCounters& counters() const = 0;
+  // Last detected rate step (flight-agnostic only; others report count = 0).
+  virtual StepDetection last_step_detection() const { return {}; }
 };
 
 }  // namespace bins
