@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 #include "bins/config/config_loader.hpp"
 #include "bins/sim/alloc_hook.hpp"

@@ -1,8 +1,10 @@
 #include "bins/sim/monte_carlo.hpp"
 
+#include <Eigen/Cholesky>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -12,6 +14,10 @@
 #include "bins/sim/sim_clock.hpp"
 
 namespace bins::sim {
+
+namespace {
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+}
 
 void AbsErrorHistogram::add(double v) {
   ++n;
@@ -70,7 +76,7 @@ class Recorder final : public hal::EstimateOutput {
       : p_(p), gyro_(gyro), filter_(filter), acc_(acc), pr_(pr), settle_s_(settle_s), rows_(rows) {
     pr_.nees_sum.assign(p.program.num_stages, 0.0);
     pr_.nees_n.assign(p.program.num_stages, 0);
-    pr_.delay_s.assign(p.program.num_stages > 0 ? p.program.num_stages - 1 : 0, NAN);
+    pr_.delay_s.assign(p.program.num_stages > 0 ? p.program.num_stages - 1 : 0, kNan);
   }
 
   hal::Status publish(const hal::EstimateMessage& m) override {
@@ -136,7 +142,7 @@ class SampleRecorder final : public SampleObserver {
 struct RunTotals {
   std::uint64_t ticks = 0, overruns = 0, slips = 0, rejected = 0, rejected_gate = 0;
   std::uint64_t outliers = 0, dropped = 0, degraded = 0;
-  double first_degraded_s = NAN, first_recovered_s = NAN;
+  double first_degraded_s = kNan, first_recovered_s = kNan;
 };
 
 RunTotals run_one(const McOptions& opt, std::uint32_t run, RunAccumulator& acc, PerRun& pr,
@@ -278,7 +284,7 @@ McResult run_monte_carlo(const McOptions& opt) {
     res.first_recovered_s.push_back(t.first_recovered_s);
   }
   res.heap_allocations_after_init = alloc::counted();
-  res.nees_mean = nees_n > 0 ? nees_sum / static_cast<double>(nees_n) : NAN;
+  res.nees_mean = nees_n > 0 ? nees_sum / static_cast<double>(nees_n) : kNan;
   res.nees_band95 = nees_band95(3, opt.runs);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -11,11 +12,15 @@
 
 namespace bins::sim {
 
+namespace {
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+}
+
 namespace fs = std::filesystem;
 
 double paper_band_dps(std::size_t stage) {
   constexpr double kBands[] = {0.083, 0.066, 0.056};
-  return stage < 3 ? kBands[stage] : NAN;
+  return stage < 3 ? kBands[stage] : kNan;
 }
 
 namespace {
@@ -95,7 +100,7 @@ void print_table(std::ostream& os, const McResult& r, const ReportInfo& info, co
     double mx = 0, sum = 0;
     for (double v : d.delays_s) { mx = std::max(mx, v); sum += v; }
     std::snprintf(line, sizeof line, "staging %d: filter reacted in %zu run(s), delay mean %.3f s max %.3f s, no reaction in %u\n",
-                  d.event, d.delays_s.size(), d.delays_s.empty() ? NAN : sum / static_cast<double>(d.delays_s.size()),
+                  d.event, d.delays_s.size(), d.delays_s.empty() ? kNan : sum / static_cast<double>(d.delays_s.size()),
                   mx, d.missed);
     os << line;
   }
@@ -119,7 +124,7 @@ std::string summary_json(const McResult& r, const ReportInfo& info, const Params
       << ", \"settled_max_abs_error_dps\": " << vec(per_axis(st, true, false))
       << ", \"settled_p99_abs_error_dps\": " << vec(per_axis(st, true, true))
       << ", \"paper_band_dps\": " << num(paper_band_dps(s))
-      << ", \"nees_mean\": " << num(st.nees_n ? st.nees_sum / static_cast<double>(st.nees_n) : NAN) << "}";
+      << ", \"nees_mean\": " << num(st.nees_n ? st.nees_sum / static_cast<double>(st.nees_n) : kNan) << "}";
   }
   j << "],\n \"nees\": {\"mean\": " << num(r.nees_mean) << ", \"band95\": [" << num(r.nees_band95[0])
     << ", " << num(r.nees_band95[1]) << "]},\n";
@@ -130,8 +135,8 @@ std::string summary_json(const McResult& r, const ReportInfo& info, const Params
     for (double v : d.delays_s) { mx = std::max(mx, v); sum += v; }
     j << (e ? ", " : "") << "{\"event_stage\": " << d.event + 1 << ", \"reacted_runs\": " << d.delays_s.size()
       << ", \"missed_runs\": " << d.missed << ", \"delay_mean_s\": "
-      << num(d.delays_s.empty() ? NAN : sum / static_cast<double>(d.delays_s.size()))
-      << ", \"delay_max_s\": " << num(d.delays_s.empty() ? NAN : mx) << "}";
+      << num(d.delays_s.empty() ? kNan : sum / static_cast<double>(d.delays_s.size()))
+      << ", \"delay_max_s\": " << num(d.delays_s.empty() ? kNan : mx) << "}";
   }
   j << "],\n \"ticks\": " << r.ticks << ", \"overruns\": " << r.overruns << ", \"slips\": " << r.slips
     << ", \"rejected_samples\": " << r.rejected << ", \"rejected_gate\": " << r.rejected_gate

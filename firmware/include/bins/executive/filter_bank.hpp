@@ -2,6 +2,7 @@
 // Static wiring of the rate filters: one object of each kind, built once at
 // init from Params; the executive is handed the one the config selects.
 #include <memory>
+#include <string>
 
 #include "bins/config/params.hpp"
 #include "bins/estimation/rate_filter.hpp"
@@ -14,6 +15,10 @@ class FilterBank {
   ~FilterBank();
   FilterBank(const FilterBank&) = delete;
   FilterBank& operator=(const FilterBank&) = delete;
+  // false when a filter rejected its parameters (a start-up error: the
+  // config loader's ranges should make this unreachable).
+  bool ok() const;
+  std::string error() const;
   RateFilter& get(FilterKind kind);
 
  private:
