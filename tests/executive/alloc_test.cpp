@@ -1,0 +1,179 @@
+// No heap after init: thousands of ticks of the whole flight loop (executive,
+// every filter, sim HAL, recorder) under an allocation-counting hook (global
+// operator new/malloc interposition) and Eigen's EIGEN_RUNTIME_NO_MALLOC with
+// its assertion live (this target recompiles the flight code without NDEBUG).
+// The negative controls prove that both nets do catch an allocation.
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstring>
+
+#include "bins/executive/executive.hpp"
+#include "bins/executive/filter_bank.hpp"
+#include "bins/sim/alloc_hook.hpp"
+#include "bins/sim/sim_clock.hpp"
+#include "bins/sim/sim_gyro_input.hpp"
+
+#ifdef NDEBUG
+#error "alloc_test must be compiled without NDEBUG so eigen_assert is live"
+#endif
+
+namespace bins {
+namespace {
+
+// Fixed ring of the last published messages: what a static recorder looks like.
+class RingOutput final : public hal::EstimateOutput {
+ public:
+  hal::Status publish(const hal::EstimateMessage& m) override {
+    ring_[n_++ % ring_.size()] = m;
+    ++c_.published;
+    return hal::Status::kOk;
+  }
+  const hal::EstimateOutputCounters& counters() const override { return c_; }
+
+ private:
+  std::array<hal::EstimateMessage, 64> ring_{};
+  std::size_t n_ = 0;
+  hal::EstimateOutputCounters c_{};
+};
+
+class BufferWarnings final : public WarningSink {
+ public:
+  void warn(const char* m) override {
+    std::strncpy(last_, m, sizeof last_ - 1);
+    ++n;
+  }
+  int n = 0;
+
+ private:
+  char last_[256] = {};
+};
+
+int* volatile g_sink = nullptr;
+
+// Wraps a filter; with `allocate` set, its step() allocates (the test-only path).
+class AllocatingFilter final : public RateFilter {
+ public:
+  explicit AllocatingFilter(RateFilter& f) : f_(f) {}
+  FilterKind kind() const override { return f_.kind(); }
+  void reset() override { f_.reset(); }
+  void on_liftoff(double t) override { f_.on_liftoff(t); }
+  StepResult step(const FilterInput& in) override {
+    if (allocate) {
+      // Kept in a global so the compiler cannot elide the new/delete pair.
+      g_sink = new int(1);
+      delete g_sink;
+    }
+    return f_.step(in);
+  }
+  Vec3 rate_dps() const override { return f_.rate_dps(); }
+  Mat3 rate_covariance_dps2() const override { return f_.rate_covariance_dps2(); }
+  bool aligned() const override { return f_.aligned(); }
+  bool reopened_last_step() const override { return f_.reopened_last_step(); }
+  const FilterCounters& counters() const override { return f_.counters(); }
+  bool allocate = false;
+
+ private:
+  RateFilter& f_;
+};
+
+struct LoopResult {
+  std::uint64_t allocations = 0;
+  std::uint64_t ticks = 0;
+  std::uint64_t accepted = 0, rejected = 0, degraded = 0;
+  bool in_flight = false;
+};
+
+LoopResult run_loop(FilterKind kind, bool allocate_in_filter, std::uint64_t ticks) {
+  Params p;
+  p.sim.pad_s = 20.0;
+  const auto period_ns = static_cast<std::int64_t>(std::llround(p.executive.period_s * 1e9));
+  sim::SimClock clock(0, 1'765'000'000'000'000'000);
+  sim::GyroModel model(p.sim, p.program);
+  sim::SimFaults faults;
+  faults.outlier_fraction = 0.01;  // exercise the gate and warning paths too
+  faults.num_dropouts = 1;
+  faults.dropout_start_s[0] = 40.0;
+  faults.dropout_len_s[0] = 0.5;   // and DEGRADED / recovery
+  sim::SimGyroInput gyro(clock, model, period_ns, faults);
+  gyro.start_run(1, 0);
+  FilterBank bank(p);
+  EXPECT_TRUE(bank.ok()) << bank.error();
+  AllocatingFilter filter(bank.get(kind));
+  filter.allocate = allocate_in_filter;
+  RingOutput out;
+  BufferWarnings warnings;
+  ExecutiveParams ep = p.executive;
+  ep.liftoff_time_s = p.sim.pad_s;
+  ExecutiveWiring w;
+  w.clock = &clock;
+  w.gyro = &gyro;
+  w.output = &out;
+  w.filter = &filter;
+  w.warnings = &warnings;
+  Executive ex(ep, w);
+  EXPECT_EQ(ex.start_at(0), ExecStatus::kOk);
+  // ---- init done: from here on, nothing may allocate ----
+  alloc::reset();
+  Eigen::internal::set_is_malloc_allowed(false);
+  alloc::begin_counting();
+  for (std::uint64_t k = 0; k < ticks; ++k) ex.tick();
+  alloc::end_counting();
+  Eigen::internal::set_is_malloc_allowed(true);
+  LoopResult r;
+  r.allocations = alloc::counted();
+  r.ticks = ex.counters().ticks;
+  r.accepted = ex.counters().samples_accepted;
+  r.rejected = ex.counters().rejected_total();
+  r.degraded = ex.counters().degraded_entries;
+  r.in_flight = ex.in_flight();
+  return r;
+}
+
+class NoHeapAfterInit : public ::testing::TestWithParam<FilterKind> {};
+
+TEST_P(NoHeapAfterInit, ThousandsOfTicksThroughPadLiftoffStagingFaults) {
+  ASSERT_TRUE(alloc::hook_linked());
+  // 20 s pad + 130 s of flight: lift-off, first staging at 110 s, outliers, a dropout.
+  const LoopResult r = run_loop(GetParam(), false, 3750);
+  EXPECT_EQ(r.ticks, 3750u);
+  EXPECT_TRUE(r.in_flight);
+  EXPECT_GT(r.accepted, 3500u);
+  if (GetParam() != FilterKind::kPaper) {  // the paper's filter has no gate
+    EXPECT_GT(r.rejected, 10u) << "the gate path ran";
+  }
+  EXPECT_GE(r.degraded, 1u) << "the DEGRADED path ran";
+  EXPECT_EQ(r.allocations, 0u) << "heap allocations in the flight loop";
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFilters, NoHeapAfterInit,
+                         ::testing::Values(FilterKind::kPaper, FilterKind::kFlight,
+                                           FilterKind::kFlightAgnostic),
+                         [](const auto& param_info) {
+                           return std::string(param_info.param == FilterKind::kPaper ? "paper"
+                                              : param_info.param == FilterKind::kFlight ? "flight"
+                                                                                   : "agnostic");
+                         });
+
+// Negative control 1: the hook sees an allocation added on the flight path.
+TEST(NoHeapAfterInitControl, HookCatchesAnAllocationInTheLoop) {
+  const LoopResult r = run_loop(FilterKind::kFlight, true, 200);
+  EXPECT_GE(r.allocations, 200u);
+}
+
+// Negative control 2: Eigen refuses a dynamic allocation while forbidden.
+TEST(NoHeapAfterInitControl, EigenRuntimeNoMallocAsserts) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_DEATH(
+      {
+        Eigen::internal::set_is_malloc_allowed(false);
+        Eigen::MatrixXd m(8, 8);
+        m.setZero();
+        std::printf("%f\n", m.sum());
+      },
+      "heap allocation is forbidden");
+}
+
+}  // namespace
+}  // namespace bins
