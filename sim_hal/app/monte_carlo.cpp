@@ -128,20 +128,27 @@ class Recorder final : public hal::EstimateOutput {
   hal::EstimateOutputCounters c_{};
 };
 
+// Sees every sample right after the executive polled it, so the sim input's
+// "last sample was an injected outlier" refers to this very sample.
 class SampleRecorder final : public SampleObserver {
  public:
-  explicit SampleRecorder(std::vector<hal::GyroSample>* out) : out_(out) {}
-  void on_sample(const hal::GyroSample& s, StepResult) override {
+  SampleRecorder(std::vector<hal::GyroSample>* out, const SimGyroInput& gyro) : out_(out), gyro_(gyro) {}
+  void on_sample(const hal::GyroSample& s, StepResult r) override {
     if (out_ != nullptr) out_->push_back(s);
+    const bool rejected = r == StepResult::kRejectedGate || r == StepResult::kRejectedInvalid;
+    if (gyro_.last_was_outlier() && !rejected) ++outliers_accepted;
+    if (!gyro_.last_was_outlier() && rejected) ++good_rejected;
   }
+  std::uint64_t outliers_accepted = 0, good_rejected = 0;
 
  private:
   std::vector<hal::GyroSample>* out_;
+  const SimGyroInput& gyro_;
 };
 
 struct RunTotals {
   std::uint64_t ticks = 0, overruns = 0, slips = 0, rejected = 0, rejected_gate = 0;
-  std::uint64_t outliers = 0, dropped = 0, degraded = 0;
+  std::uint64_t outliers = 0, dropped = 0, degraded = 0, outliers_accepted = 0, good_rejected = 0;
   double first_degraded_s = kNan, first_recovered_s = kNan;
 };
 
@@ -156,7 +163,7 @@ RunTotals run_one(const McOptions& opt, std::uint32_t run, RunAccumulator& acc, 
   FilterBank bank(p);
   RateFilter& filter = bank.get(opt.kind);
   Recorder rec(p, gyro, filter, acc, pr, opt.settle_s, rows);
-  SampleRecorder srec(samples);
+  SampleRecorder srec(samples, gyro);
   ExecutiveParams ep = p.executive;
   ep.liftoff_time_s = p.sim.pad_s;
   ExecutiveWiring w;
@@ -196,6 +203,8 @@ RunTotals run_one(const McOptions& opt, std::uint32_t run, RunAccumulator& acc, 
   t.outliers = gyro.outliers_injected();
   t.dropped = gyro.samples_dropped();
   t.degraded = c.degraded_entries;
+  t.outliers_accepted = srec.outliers_accepted;
+  t.good_rejected = srec.good_rejected;
   return t;
 }
 
@@ -280,6 +289,8 @@ McResult run_monte_carlo(const McOptions& opt) {
     res.outliers_injected += t.outliers;
     res.samples_dropped += t.dropped;
     res.degraded_entries += t.degraded;
+    res.outliers_accepted += t.outliers_accepted;
+    res.good_samples_rejected += t.good_rejected;
     res.first_degraded_s.push_back(t.first_degraded_s);
     res.first_recovered_s.push_back(t.first_recovered_s);
   }

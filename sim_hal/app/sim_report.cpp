@@ -33,6 +33,11 @@ std::string num(double v) {
 std::string vec(const std::array<double, 3>& v) {
   return "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]";
 }
+std::string list(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
+  return s + "]";
+}
 std::array<double, 3> per_axis(const StageStats& s, bool settled, bool p99) {
   std::array<double, 3> o{};
   for (std::size_t a = 0; a < 3; ++a) {
@@ -141,9 +146,12 @@ std::string summary_json(const McResult& r, const ReportInfo& info, const Params
   j << "],\n \"ticks\": " << r.ticks << ", \"overruns\": " << r.overruns << ", \"slips\": " << r.slips
     << ", \"rejected_samples\": " << r.rejected << ", \"rejected_gate\": " << r.rejected_gate
     << ", \"outliers_injected\": " << r.outliers_injected << ", \"samples_dropped\": " << r.samples_dropped
+    << ", \"outliers_accepted\": " << r.outliers_accepted
+    << ", \"good_samples_rejected\": " << r.good_samples_rejected
     << ", \"degraded_entries\": " << r.degraded_entries << ",\n \"heap_allocations_after_init\": "
     << (info.alloc_counted ? std::to_string(r.heap_allocations_after_init) : std::string("null"))
-    << ", \"wall_time_s\": " << num(r.wall_time_s) << "}\n";
+    << ",\n \"first_degraded_s\": " << list(r.first_degraded_s) << ",\n \"first_recovered_s\": "
+    << list(r.first_recovered_s) << ",\n \"wall_time_s\": " << num(r.wall_time_s) << "}\n";
   return j.str();
 }
 

@@ -71,6 +71,8 @@ struct McResult {
   std::array<double, 2> nees_band95{};
   std::uint64_t ticks = 0, overruns = 0, slips = 0, rejected = 0, rejected_gate = 0;
   std::uint64_t outliers_injected = 0, samples_dropped = 0, degraded_entries = 0;
+  std::uint64_t outliers_accepted = 0;      // injected outliers the filter took (should be 0)
+  std::uint64_t good_samples_rejected = 0;  // clean samples rejected (false alarms)
   std::uint64_t heap_allocations_after_init = 0;  // filled by the caller if it counts
   std::vector<DetectionStats> detection;
   std::vector<Run0Row> run0;
