@@ -1,0 +1,51 @@
+#pragma once
+// [can] section of the TOML: which CAN backend the firmware uses and the
+// frame identifiers (defaults = firmware/protocol/bins.dbc). Loaded once at init.
+//
+//   [can]
+//   backend = "sim"            # "sim" (in-memory bus) or "socketcan"
+//   interface = "vcan0"        # SocketCAN interface name (1..15 chars)
+//   gyro_id = 0x100            # GyroSample      (11-bit ids, 0..0x7FF, all distinct)
+//   rate_id = 0x210            # BinsRate
+//   sigma_id = 0x211           # BinsSigma
+//   status_id = 0x212          # BinsStatus
+//   counters_id = 0x213        # BinsCounters
+//   command_id = 0x300         # BinsCommand
+//   max_frames_per_poll = 256  # bound on frames read per input poll (1..4096)
+//   reopen_interval_s = 0.2    # retry period while the interface is down/gone
+#include <array>
+#include <cstdint>
+
+namespace bins::config {
+class TableReader;
+}
+
+namespace bins::protocol {
+
+enum class CanBackend : std::uint8_t { kSim = 0, kSocketCan = 1 };
+
+inline constexpr std::size_t kIfNameMax = 15;  // IFNAMSIZ - 1
+
+struct CanParams {
+  CanBackend backend = CanBackend::kSim;
+  std::array<char, kIfNameMax + 1> interface{'v', 'c', 'a', 'n', '0', '\0'};
+  std::uint32_t gyro_id = 0x100;
+  std::uint32_t rate_id = 0x210;
+  std::uint32_t sigma_id = 0x211;
+  std::uint32_t status_id = 0x212;
+  std::uint32_t counters_id = 0x213;
+  std::uint32_t command_id = 0x300;
+  std::uint32_t max_frames_per_poll = 256;
+  double reopen_interval_s = 0.2;
+};
+
+// Sets the interface name; false (unchanged) if empty or longer than kIfNameMax.
+bool set_interface(CanParams& p, const char* name);
+
+}  // namespace bins::protocol
+
+namespace bins::config {
+// Reads the optional [can] table of `root` into `p` (range-checked; the first
+// error is recorded in the reader's ErrorSink). Link bins_protocol_config.
+void load_can_section(TableReader& root, protocol::CanParams& p);
+}  // namespace bins::config

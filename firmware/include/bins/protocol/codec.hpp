@@ -1,0 +1,114 @@
+#pragma once
+// Encoder/decoder of every BINS CAN frame. firmware/protocol/bins.dbc is the
+// single source of truth; the signal tables below mirror it and
+// tests/protocol checks them (and the behaviour of every encode/decode) against
+// the DBC file field by field.
+//
+// Contract: pure functions over caller-owned byte buffers. No heap, no
+// exceptions, no global state; every decode takes (buffer, length) and checks
+// the length first, so any byte string is safe input (fuzzable).
+// Byte order: every signal is little-endian (DBC "@1"); bit n of the frame is
+// bit (n % 8) of data byte n / 8.
+// Encoding: raw = round((phys - offset) / factor), clamped to the DBC's
+// [min, max]; NaN encodes as the message's "not available" raw value (see the
+// DBC comments) and decodes back to NaN.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "bins/hal/command_input.hpp"
+
+namespace bins::protocol {
+
+struct SignalDef {
+  const char* name;
+  std::uint8_t start_bit;   // LSB position (Intel)
+  std::uint8_t length;      // bits
+  bool is_signed;
+  bool little_endian;       // always true in this protocol
+  double factor;
+  double offset;
+  double min;               // physical range, DBC [min|max]
+  double max;
+};
+
+enum class Message : std::uint8_t { kGyro = 0, kRate, kSigma, kStatus, kCounters, kCommand, kCount };
+
+struct MessageDef {
+  const char* name;
+  std::uint32_t default_id;  // 11-bit; configurable (CanParams)
+  std::uint8_t dlc;
+  std::uint8_t data_id;      // first byte fed to the CRC; 0: message has no CRC
+  const SignalDef* signals;
+  std::size_t num_signals;
+};
+
+inline constexpr std::size_t kNumMessages = static_cast<std::size_t>(Message::kCount);
+const MessageDef& message_def(Message m);
+
+// CRC-8/SAE-J1850 (poly 0x1D, init 0xFF, xorout 0xFF) over data_id then bytes.
+std::uint8_t crc8(std::uint8_t data_id, const std::uint8_t* bytes, std::size_t n);
+
+// Bit-field access shared by the codec (exposed for tests and tools).
+std::uint64_t get_raw(const std::uint8_t* buf, const SignalDef& s);
+void put_raw(std::uint8_t* buf, const SignalDef& s, std::uint64_t raw);
+// Physical <-> raw with the signal's factor/offset/range (see the header comment).
+std::uint64_t phys_to_raw(const SignalDef& s, double phys);
+double raw_to_phys(const SignalDef& s, std::uint64_t raw);
+
+enum class DecodeStatus : std::uint8_t {
+  kOk = 0,
+  kBadLength = 1,  // DLC differs from the DBC's
+  kBadCrc = 2,
+  kBadKey = 3,     // command key byte or inverted code wrong
+  kBadCode = 4,    // command code unknown
+};
+
+inline constexpr std::size_t kMaxDlc = 8;
+using Payload = std::array<std::uint8_t, kMaxDlc>;
+
+// --- Gyro sample (sensor -> firmware) -------------------------------------------------
+struct GyroPayload {
+  std::array<double, 3> rate_dps{};  // NaN: axis invalid
+  std::uint8_t seq = 0;
+};
+// Returns the DLC written (8), 0 if cap is too small.
+std::size_t encode_gyro(const GyroPayload& in, std::uint8_t* buf, std::size_t cap);
+DecodeStatus decode_gyro(const std::uint8_t* buf, std::size_t len, GyroPayload& out);
+
+// --- Rate estimate (two frames per tick: BinsRate then BinsSigma) ------------------------
+struct EstimatePayload {
+  std::array<double, 3> rate_dps{};   // NaN: not available
+  std::array<double, 3> sigma_dps{};  // NaN: not available; saturates at 6.5534
+  std::uint8_t counter = 0;           // tick mod 16
+  bool valid = false;                 // a sample was folded in this tick
+};
+std::size_t encode_rate(const EstimatePayload& in, std::uint8_t* buf, std::size_t cap);
+std::size_t encode_sigma(const EstimatePayload& in, std::uint8_t* buf, std::size_t cap);
+// decode_rate fills rate_dps and counter; decode_sigma fills sigma_dps, counter, valid.
+DecodeStatus decode_rate(const std::uint8_t* buf, std::size_t len, EstimatePayload& out);
+DecodeStatus decode_sigma(const std::uint8_t* buf, std::size_t len, EstimatePayload& out);
+
+// --- Status and counters (once per tick) -----------------------------------------------
+struct StatusPayload {
+  std::uint8_t mode = 0;         // bins::Mode (4 bits)
+  std::uint8_t counter = 0;      // tick mod 16
+  std::uint16_t health = 0;      // bins::HealthBit bits 0..15
+  std::uint32_t visibility = 0;  // 32 visibility flags
+};
+std::size_t encode_status(const StatusPayload& in, std::uint8_t* buf, std::size_t cap);
+DecodeStatus decode_status(const std::uint8_t* buf, std::size_t len, StatusPayload& out);
+
+struct CountersPayload {  // saturating copies of the loop counters
+  std::uint32_t slips = 0, overruns = 0, rejected_samples = 0, dropped_frames = 0;
+};
+std::size_t encode_counters(const CountersPayload& in, std::uint8_t* buf, std::size_t cap);
+DecodeStatus decode_counters(const std::uint8_t* buf, std::size_t len, CountersPayload& out);
+
+// --- Command (bus -> firmware) ------------------------------------------------------------
+inline constexpr std::uint8_t kCommandKey = 0xB1;
+std::size_t encode_command(hal::Command cmd, std::uint8_t* buf, std::size_t cap);
+// kOk only for a known code with the right DLC, key, inverted code and CRC.
+DecodeStatus decode_command(const std::uint8_t* buf, std::size_t len, hal::Command& out);
+
+}  // namespace bins::protocol

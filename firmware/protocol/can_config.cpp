@@ -1,0 +1,45 @@
+#include <cstring>
+#include <string>
+
+#include "bins/config/table_reader.hpp"
+#include "bins/protocol/can_params.hpp"
+
+namespace bins::protocol {
+
+bool set_interface(CanParams& p, const char* name) {
+  const std::size_t n = name != nullptr ? std::strlen(name) : 0;
+  if (n == 0 || n > kIfNameMax) return false;
+  p.interface.fill('\0');
+  std::memcpy(p.interface.data(), name, n);
+  return true;
+}
+
+}  // namespace bins::protocol
+
+namespace bins::config {
+
+void load_can_section(TableReader& root, protocol::CanParams& p) {
+  TableReader t = root.sub("can");
+  t.enumeration("backend", p.backend, {"sim", "socketcan"});
+  std::string ifname = p.interface.data();
+  t.string("interface", ifname, protocol::kIfNameMax);
+  if (!t.failed() && !protocol::set_interface(p, ifname.c_str())) {
+    t.fail("interface", "must be 1.." + std::to_string(protocol::kIfNameMax) + " characters");
+  }
+  std::uint32_t* ids[] = {&p.gyro_id, &p.rate_id, &p.sigma_id, &p.status_id, &p.counters_id, &p.command_id};
+  const char* names[] = {"gyro_id", "rate_id", "sigma_id", "status_id", "counters_id", "command_id"};
+  for (std::size_t i = 0; i < 6; ++i) t.integer(names[i], *ids[i], 0, 0x7FF);
+  for (std::size_t i = 0; i < 6 && !t.failed(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (*ids[i] == *ids[j]) {
+        t.fail(names[i], std::string("must differ from can.") + names[j]);
+        break;
+      }
+    }
+  }
+  t.integer("max_frames_per_poll", p.max_frames_per_poll, 1, 4096);
+  t.number("reopen_interval_s", p.reopen_interval_s, 0.01, 10.0);
+  t.finish();
+}
+
+}  // namespace bins::config

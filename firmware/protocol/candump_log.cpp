@@ -1,0 +1,139 @@
+#include "bins/protocol/candump_log.hpp"
+
+#include <fstream>
+
+namespace bins::protocol {
+
+namespace {
+
+int hex(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+
+constexpr std::uint32_t kErrFlag = 0x20000000u;
+constexpr std::uint32_t kEffMask = 0x1FFFFFFFu;
+
+}  // namespace
+
+CandumpLine parse_candump_line(std::string_view line, CandumpRecord& out) {
+  std::size_t i = 0;
+  const std::size_t n = line.size();
+  while (i < n && is_space(line[i])) ++i;
+  if (i == n) return CandumpLine::kBlank;
+  if (line[i] != '(') return CandumpLine::kBad;
+  ++i;
+  std::int64_t sec = 0;
+  std::size_t digits = 0;
+  for (; i < n && line[i] >= '0' && line[i] <= '9'; ++i, ++digits) {
+    if (digits >= 12) return CandumpLine::kBad;
+    sec = sec * 10 + (line[i] - '0');
+  }
+  if (digits == 0 || i >= n || line[i] != '.') return CandumpLine::kBad;
+  ++i;
+  std::int64_t frac_ns = 0, scale = 100000000;
+  digits = 0;
+  for (; i < n && line[i] >= '0' && line[i] <= '9'; ++i, ++digits) {
+    if (digits >= 9) return CandumpLine::kBad;
+    frac_ns += (line[i] - '0') * scale;
+    scale /= 10;
+  }
+  if (digits == 0 || i >= n || line[i] != ')') return CandumpLine::kBad;
+  ++i;
+  if (i >= n || !is_space(line[i])) return CandumpLine::kBad;
+  while (i < n && is_space(line[i])) ++i;
+  CandumpRecord r;
+  r.t_ns = sec * 1'000'000'000 + frac_ns;
+  std::size_t k = 0;
+  for (; i < n && !is_space(line[i]); ++i) {
+    if (k + 1 >= r.iface.size()) return CandumpLine::kBad;
+    r.iface[k++] = line[i];
+  }
+  if (k == 0) return CandumpLine::kBad;
+  while (i < n && is_space(line[i])) ++i;
+  const std::size_t id_start = i;
+  std::uint32_t id = 0;
+  for (; i < n && hex(line[i]) >= 0; ++i) {
+    if (i - id_start >= 8) return CandumpLine::kBad;
+    id = (id << 4) | static_cast<std::uint32_t>(hex(line[i]));
+  }
+  const std::size_t id_len = i - id_start;
+  if ((id_len != 3 && id_len != 8) || i >= n || line[i] != '#') return CandumpLine::kBad;
+  ++i;
+  if (i < n && (line[i] == '#' || line[i] == 'R' || line[i] == 'r')) return CandumpLine::kUnsupported;
+  hal::CanFrame& f = r.frame;
+  if (id_len == 3) {
+    if (id > 0x7FFu) return CandumpLine::kBad;
+    f.id = id;
+  } else {
+    f.error = (id & kErrFlag) != 0;
+    f.extended = !f.error;
+    f.id = id & kEffMask;
+  }
+  std::uint8_t dlc = 0;
+  while (i + 1 < n && hex(line[i]) >= 0 && hex(line[i + 1]) >= 0) {
+    if (dlc >= 8) return CandumpLine::kBad;
+    f.data[dlc++] = static_cast<std::uint8_t>(hex(line[i]) * 16 + hex(line[i + 1]));
+    i += 2;
+  }
+  // candump -l may append " T"/" R" direction flags (-x); anything else is malformed.
+  if (i < n && !is_space(line[i])) return CandumpLine::kBad;
+  f.dlc = dlc;
+  f.t_ns = r.t_ns;
+  out = r;
+  return CandumpLine::kFrame;
+}
+
+CandumpLoad load_candump_file(const std::string& path, std::vector<CandumpRecord>& out) {
+  CandumpLoad res;
+  std::ifstream in(path);
+  if (!in) {
+    res.error = path + ": cannot open candump log";
+    return res;
+  }
+  std::vector<CandumpRecord> recs;
+  std::string line;
+  std::size_t lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    CandumpRecord r;
+    switch (parse_candump_line(line, r)) {
+      case CandumpLine::kFrame:
+        if (!recs.empty() && r.t_ns < recs.back().t_ns) {
+          res.error = path + ":" + std::to_string(lineno) + ": timestamp goes backwards";
+          return res;
+        }
+        recs.push_back(r);
+        break;
+      case CandumpLine::kBlank: break;
+      case CandumpLine::kUnsupported: ++res.unsupported; break;
+      case CandumpLine::kBad:
+        res.error = path + ":" + std::to_string(lineno) + ": not a candump -l line: '" +
+                    line.substr(0, 80) + "'";
+        return res;
+    }
+  }
+  out = std::move(recs);
+  res.ok = true;
+  return res;
+}
+
+hal::Status CandumpCanIface::receive(hal::CanFrame& out) {
+  if (i_ >= n_ || r_[i_].t_ns + offset_ns_ > clock_.now()) return hal::Status::kEmpty;
+  out = r_[i_++].frame;
+  out.t_ns += offset_ns_;
+  ++c_.rx_frames;
+  if (out.error) ++c_.error_frames;
+  return hal::Status::kOk;
+}
+
+hal::Status CandumpCanIface::send(const hal::CanFrame&) {
+  ++c_.tx_frames;
+  return hal::Status::kOk;
+}
+
+}  // namespace bins::protocol
