@@ -1,0 +1,278 @@
+#include "socketcan_iface.hpp"
+
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+
+namespace bins::hal_linux {
+
+namespace {
+constexpr std::int64_t kNs = 1'000'000'000;
+}
+
+SocketCanIface::SocketCanIface(hal::Clock& clock, const SocketCanConfig& cfg) : clock_(clock), cfg_(cfg) {
+  if (cfg.interface != nullptr) std::strncpy(ifname_.data(), cfg.interface, ifname_.size() - 1);
+  cfg_.interface = ifname_.data();
+  if (cfg_.num_rx_ids > SocketCanConfig::kMaxIds) cfg_.num_rx_ids = SocketCanConfig::kMaxIds;
+}
+
+SocketCanIface::~SocketCanIface() { close_socket(); }
+
+void SocketCanIface::close_socket() {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+}
+
+bool SocketCanIface::accepts(std::uint32_t id) const {
+  if (cfg_.num_rx_ids == 0) return true;
+  for (std::size_t i = 0; i < cfg_.num_rx_ids; ++i) {
+    if (cfg_.rx_ids[i] == id) return true;
+  }
+  return false;
+}
+
+hal::Status SocketCanIface::open() {
+  const hal::Status st = open_socket();
+  next_retry_ns_ = clock_.now() + cfg_.retry_interval_ns;
+  return st;
+}
+
+hal::Status SocketCanIface::open_socket() {
+  close_socket();
+  const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW);
+  if (fd < 0) {
+    c_.last_errno = errno;
+    ++c_.io_errors;
+    return hal::Status::kError;
+  }
+  ifreq ifr{};
+  std::memcpy(ifr.ifr_name, ifname_.data(), ifname_.size() < IFNAMSIZ ? ifname_.size() : IFNAMSIZ);
+  ifr.ifr_name[IFNAMSIZ - 1] = '\0';
+  if (::ioctl(fd, SIOCGIFINDEX, &ifr) < 0) {
+    c_.last_errno = errno;
+    ::close(fd);
+    return hal::Status::kNoDevice;
+  }
+  // Options before bind, so no unfiltered frame is queued in between.
+  kernel_filter_ = false;
+  if (!cfg_.force_user_filter) {
+    can_filter f[SocketCanConfig::kMaxIds];
+    for (std::size_t i = 0; i < cfg_.num_rx_ids; ++i) {
+      f[i].can_id = cfg_.rx_ids[i] & CAN_SFF_MASK;
+      f[i].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;  // exact 11-bit data frames
+    }
+    if (cfg_.num_rx_ids == 0) {
+      kernel_filter_ = true;  // default kernel filter already accepts everything
+    } else {
+      kernel_filter_ = ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, f,
+                                    static_cast<socklen_t>(sizeof(can_filter) * cfg_.num_rx_ids)) == 0;
+    }
+  }
+  err_filter_ = false;
+  if (cfg_.error_frames) {
+    const can_err_mask_t m = CAN_ERR_MASK;
+    err_filter_ = ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &m, sizeof m) == 0;
+  }
+  const int on = 1;
+  ts_source_ = TimestampSource::kClock;
+  if (cfg_.best_timestamp == TimestampSource::kNanoseconds &&
+      ::setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) == 0) {
+    ts_source_ = TimestampSource::kNanoseconds;
+  } else if (cfg_.best_timestamp != TimestampSource::kClock &&
+             ::setsockopt(fd, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) == 0) {
+    ts_source_ = TimestampSource::kMicroseconds;
+  }
+  rxq_ovfl_ = ::setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) == 0;
+  if (cfg_.rcvbuf_bytes > 0) ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &cfg_.rcvbuf_bytes, sizeof(int));
+  if (cfg_.sndbuf_bytes > 0) ::setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &cfg_.sndbuf_bytes, sizeof(int));
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = ifr.ifr_ifindex;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) < 0) {
+    c_.last_errno = errno;
+    ::close(fd);
+    return errno == ENODEV ? hal::Status::kNoDevice : hal::Status::kError;
+  }
+  fd_ = fd;
+  ifindex_ = ifr.ifr_ifindex;
+  last_ovfl_ = 0;
+  offset_stale_ = true;
+  if (ever_opened_) ++c_.reopens;
+  ever_opened_ = true;
+  down_ = !check_up();
+  return hal::Status::kOk;
+}
+
+bool SocketCanIface::retry_due() {
+  const hal::MonoNs now = clock_.now();
+  if (now < next_retry_ns_) return false;
+  next_retry_ns_ = now + cfg_.retry_interval_ns;
+  return true;
+}
+
+// True when the interface is administratively up. A missing interface closes
+// the socket (the reopen path takes over).
+bool SocketCanIface::check_up() {
+  ifreq ifr{};
+  std::memcpy(ifr.ifr_name, ifname_.data(), IFNAMSIZ - 1);
+  if (::ioctl(fd_, SIOCGIFFLAGS, &ifr) < 0) {
+    c_.last_errno = errno;
+    if (errno == ENODEV || errno == ENXIO) close_socket();
+    return false;
+  }
+  return (ifr.ifr_flags & IFF_UP) != 0;
+}
+
+hal::Status SocketCanIface::on_errno(int e, bool rx) {
+  c_.last_errno = e;
+  switch (e) {
+    case EAGAIN:
+#if EWOULDBLOCK != EAGAIN
+    case EWOULDBLOCK:
+#endif
+    case ENOBUFS:
+      if (rx) return hal::Status::kEmpty;
+      ++c_.tx_full;
+      return hal::Status::kTxFull;
+    case ENETDOWN:
+      if (!down_) ++c_.down_events;
+      down_ = true;
+      next_retry_ns_ = clock_.now() + cfg_.retry_interval_ns;
+      return hal::Status::kDown;
+    case ENODEV:
+    case ENXIO:
+      close_socket();
+      next_retry_ns_ = clock_.now() + cfg_.retry_interval_ns;
+      return hal::Status::kNoDevice;
+    default:
+      ++c_.io_errors;
+      return hal::Status::kError;
+  }
+}
+
+hal::Status SocketCanIface::receive(hal::CanFrame& out) {
+  if (fd_ < 0) {
+    if (!retry_due() || open_socket() != hal::Status::kOk) return hal::Status::kNoDevice;
+  }
+  if (down_) {
+    if (!retry_due()) return hal::Status::kDown;
+    if (!check_up()) return fd_ < 0 ? hal::Status::kNoDevice : hal::Status::kDown;
+    down_ = false;
+  }
+  for (int skipped = 0; skipped <= kMaxSkip; ++skipped) {
+    can_frame cf{};
+    alignas(cmsghdr) char ctrl[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t)) + 64];
+    iovec iov{&cf, sizeof cf};
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = ctrl;
+    msg.msg_controllen = sizeof ctrl;
+    const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      if (errno == EAGAIN || errno == EWOULDBLOCK) {
+        offset_stale_ = true;
+        return hal::Status::kEmpty;
+      }
+      return on_errno(errno, true);
+    }
+    if (static_cast<std::size_t>(n) != sizeof cf) {  // CAN FD or truncated: not ours
+      ++c_.io_errors;
+      continue;
+    }
+    std::int64_t kernel_ns = -1;
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+      if (c->cmsg_level != SOL_SOCKET) continue;
+      if (c->cmsg_type == SCM_TIMESTAMPNS) {
+        timespec t{};
+        std::memcpy(&t, CMSG_DATA(c), sizeof t);
+        kernel_ns = static_cast<std::int64_t>(t.tv_sec) * kNs + t.tv_nsec;
+      } else if (c->cmsg_type == SCM_TIMESTAMP) {
+        timeval t{};
+        std::memcpy(&t, CMSG_DATA(c), sizeof t);
+        kernel_ns = static_cast<std::int64_t>(t.tv_sec) * kNs + static_cast<std::int64_t>(t.tv_usec) * 1000;
+      } else if (c->cmsg_type == SO_RXQ_OVFL) {
+        std::uint32_t drops = 0;
+        std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
+        c_.rx_dropped += static_cast<std::uint32_t>(drops - last_ovfl_);  // wraps correctly
+        last_ovfl_ = drops;
+      }
+    }
+    const bool is_err = (cf.can_id & CAN_ERR_FLAG) != 0;
+    const bool is_eff = !is_err && (cf.can_id & CAN_EFF_FLAG) != 0;
+    const std::uint32_t id = is_err ? (cf.can_id & CAN_ERR_MASK) : is_eff ? (cf.can_id & CAN_EFF_MASK) : (cf.can_id & CAN_SFF_MASK);
+    if (!is_err && (cf.can_id & CAN_RTR_FLAG) == 0 && !kernel_filter_ && (is_eff || !accepts(id))) {
+      ++c_.rx_filtered;
+      continue;
+    }
+    if (!is_err && (cf.can_id & CAN_RTR_FLAG) != 0) {  // remote frames carry no data for us
+      ++c_.rx_filtered;
+      continue;
+    }
+    out = hal::CanFrame{};
+    out.id = id;
+    out.extended = is_eff;
+    out.error = is_err;
+    out.dlc = cf.can_dlc > 8 ? 8 : cf.can_dlc;
+    std::memcpy(out.data.data(), cf.data, out.dlc);
+    if (kernel_ns >= 0) {
+      if (offset_stale_) {
+        utc_minus_mono_ns_ = clock_.utc_now() - clock_.now();
+        offset_stale_ = false;
+      }
+      out.t_ns = kernel_ns - utc_minus_mono_ns_;
+    } else {
+      out.t_ns = clock_.now();
+    }
+    if (is_err) {
+      ++c_.error_frames;
+      if ((cf.can_id & CAN_ERR_BUSOFF) != 0) ++c_.bus_off;
+      if ((cf.can_id & CAN_ERR_CRTL) != 0 &&
+          (cf.data[1] & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) != 0) {
+        ++c_.error_passive;
+      } else if ((cf.can_id & (CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_TRX | CAN_ERR_LOSTARB |
+                               CAN_ERR_ACK | CAN_ERR_BUSERROR | CAN_ERR_TX_TIMEOUT | CAN_ERR_RESTARTED)) != 0) {
+        ++c_.controller_problems;
+      }
+    }
+    ++c_.rx_frames;
+    return hal::Status::kOk;
+  }
+  return hal::Status::kEmpty;  // skip bound reached; the rest waits for the next call
+}
+
+hal::Status SocketCanIface::send(const hal::CanFrame& frame) {
+  if (frame.dlc > 8 || frame.error) return hal::Status::kInvalid;
+  if (fd_ < 0) {
+    if (!retry_due() || open_socket() != hal::Status::kOk) return hal::Status::kNoDevice;
+  }
+  can_frame cf{};
+  cf.can_id = frame.extended ? ((frame.id & CAN_EFF_MASK) | CAN_EFF_FLAG) : (frame.id & CAN_SFF_MASK);
+  cf.can_dlc = frame.dlc;
+  std::memcpy(cf.data, frame.data.data(), frame.dlc);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const ssize_t n = ::send(fd_, &cf, sizeof cf, MSG_DONTWAIT);
+    if (n == static_cast<ssize_t>(sizeof cf)) {
+      ++c_.tx_frames;
+      return hal::Status::kOk;
+    }
+    if (n >= 0) {
+      ++c_.io_errors;
+      return hal::Status::kError;
+    }
+    if (errno != EINTR) return on_errno(errno, false);
+  }
+  return hal::Status::kError;
+}
+
+}  // namespace bins::hal_linux
