@@ -1,11 +1,12 @@
 #include "load_sections.hpp"
 
+#include "bins/protocol/can_params.hpp"
+
 namespace bins::config {
 
 // Later modules (protocol/CAN, GPIO, visibility) add their section loaders here.
 void load_module_sections(TableReader& root, Params& p) {
-  (void)root;
-  (void)p;
+  load_can_section(root, p.can);  // [can]: firmware/protocol/can_config.cpp
 }
 
 }  // namespace bins::config

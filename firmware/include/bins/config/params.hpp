@@ -9,6 +9,7 @@
 #include "bins/core/types.hpp"
 #include "bins/estimation/filter_params.hpp"
 #include "bins/estimation/flight_program.hpp"
+#include "bins/protocol/can_params.hpp"
 
 namespace bins {
 
@@ -42,6 +43,7 @@ struct Params {
   GyroCalibration calibration{};
   ExecutiveParams executive{};
   SimParams sim{};
+  protocol::CanParams can{};            // [can] (protocol/can_params.hpp)
 };
 
 }  // namespace bins
