@@ -59,3 +59,9 @@ endif()
 if(BINS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# --- Staging tree for flight-computer images (cmake --install): issue 5 ---
+option(BINS_INSTALL_DEPLOY "Install rules: programs, config, DBC, systemd unit" ON)
+if(BINS_INSTALL_DEPLOY)
+  include(toolchain/install.cmake)
+endif()

@@ -1,0 +1,42 @@
+# Cross-build and deployment checks (issue 5). Run on every preset; on the
+# cross presets the gtest binaries run under qemu-user via
+# CMAKE_CROSSCOMPILING_EMULATOR.
+include(${PROJECT_SOURCE_DIR}/hal/linux/sd_notify.cmake)
+
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  set(_machine aarch64)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^arm")
+  set(_machine armv7l)
+else()
+  set(_machine ${CMAKE_HOST_SYSTEM_PROCESSOR})
+endif()
+
+add_executable(bins_cross_test target_test.cpp sd_notify_test.cpp)
+target_compile_definitions(bins_cross_test PRIVATE BINS_EXPECT_MACHINE="${_machine}")
+target_link_libraries(bins_cross_test PRIVATE bins_test_main bins_sd_notify bins_fw_options)
+gtest_discover_tests(bins_cross_test TEST_PREFIX "cross." DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS unit)
+
+# The staging tree: cmake --install into a scratch DESTDIR, then check that
+# every expected file is there and every program is an ELF for the target.
+set(_expect_progs "")
+foreach(prog IN LISTS BINS_INSTALL_PROGRAMS)
+  if(TARGET ${prog})
+    list(APPEND _expect_progs ${prog})
+  endif()
+endforeach()
+set(_expect_data "")
+foreach(f firmware/protocol/bins.dbc firmware/config/default.toml)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${f})
+    list(APPEND _expect_data ${f})
+  endif()
+endforeach()
+add_test(NAME cross.install_stage
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_stage.sh ${PROJECT_BINARY_DIR}
+          "${CMAKE_INSTALL_PREFIX}" "${_machine}" "${_expect_progs}" "${_expect_data}")
+set_tests_properties(cross.install_stage PROPERTIES LABELS "unit;cross" TIMEOUT 60)
+
+find_program(SYSTEMD_ANALYZE systemd-analyze REQUIRED)
+add_test(NAME cross.systemd_unit_verify
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_unit.sh ${PROJECT_BINARY_DIR} "${CMAKE_INSTALL_PREFIX}")
+set_tests_properties(cross.systemd_unit_verify PROPERTIES LABELS "unit;cross" TIMEOUT 60)
