@@ -1,0 +1,25 @@
+# HIL bench tests (label hil): the emulated ARM64 flight computer built from
+# this tree (toolchain/vm), booted under qemu-system-aarch64. Registered in the
+# aarch64 build, whose staged binaries go into the image:
+#   cmake --preset aarch64 && cmake --build --preset aarch64 && ctest --preset hil
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  set(BINS_VM_CACHE_DIR ${CMAKE_BINARY_DIR}/vm-cache CACHE PATH
+    "Cache of the arm64 .debs and extracted kernel for the emulated flight computer")
+  set(_vm ${PROJECT_SOURCE_DIR}/toolchain/vm)
+  set(_img ${CMAKE_BINARY_DIR}/vm-image)
+  find_program(QEMU_SYSTEM_AARCH64 qemu-system-aarch64)
+  find_program(CPIO_PROGRAM cpio)
+  if(NOT QEMU_SYSTEM_AARCH64 OR NOT CPIO_PROGRAM)
+    # Never a silent skip: the suite fails and says what is missing.
+    add_test(NAME hil.prerequisites COMMAND sh -c
+      "echo 'qemu-system-aarch64/cpio missing: run toolchain/setup.sh --all'; exit 1")
+    set_tests_properties(hil.prerequisites PROPERTIES LABELS hil)
+  else()
+    add_test(NAME hil.image COMMAND bash -c
+      "'${_vm}/fetch.sh' '${BINS_VM_CACHE_DIR}' && '${_vm}/build-image.sh' '${CMAKE_BINARY_DIR}' '${BINS_VM_CACHE_DIR}' '${_img}'")
+    set_tests_properties(hil.image PROPERTIES LABELS hil FIXTURES_SETUP hil_image TIMEOUT 300)
+    add_test(NAME hil.platform COMMAND ${_vm}/run-vm.sh ${_img} ${CMAKE_BINARY_DIR}/vm-run/platform smoke)
+    set_tests_properties(hil.platform PROPERTIES LABELS hil FIXTURES_REQUIRED hil_image TIMEOUT 200
+      RUN_SERIAL ON)
+  endif()
+endif()
