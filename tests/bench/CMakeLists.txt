@@ -1,8 +1,20 @@
 # HIL bench tests (label hil): the emulated ARM64 flight computer built from
-# this tree (toolchain/vm), booted under qemu-system-aarch64. Registered in the
-# aarch64 build, whose staged binaries go into the image:
-#   cmake --preset aarch64 && cmake --build --preset aarch64 && ctest --preset hil
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+# this tree (toolchain/vm), booted under qemu-system-aarch64, with the aarch64
+# build's staged binaries in its image. In the host build the aarch64 tree is
+# the one tests/cross builds (fixture cross_aarch64-linux-gnu); in an aarch64
+# build it is that build itself.
+set(BINS_CROSS_TARGETS "aarch64-linux-gnu;arm-linux-gnueabihf" CACHE STRING
+  "Cross builds the host suite configures, builds and tests (toolchain/<triple>.cmake)")
+set(_fc_build "")
+set(_fc_fixture "")
+if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  set(_fc_build ${CMAKE_BINARY_DIR})
+elseif(NOT CMAKE_CROSSCOMPILING AND "aarch64-linux-gnu" IN_LIST BINS_CROSS_TARGETS)
+  set(_fc_build ${CMAKE_BINARY_DIR}/cross/aarch64-linux-gnu)
+  set(_fc_fixture cross_aarch64-linux-gnu)
+endif()
+
+if(_fc_build)
   set(BINS_VM_CACHE_DIR ${CMAKE_BINARY_DIR}/vm-cache CACHE PATH
     "Cache of the arm64 .debs and extracted kernel for the emulated flight computer")
   set(_vm ${PROJECT_SOURCE_DIR}/toolchain/vm)
@@ -16,8 +28,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
     set_tests_properties(hil.prerequisites PROPERTIES LABELS hil)
   else()
     add_test(NAME hil.image COMMAND bash -c
-      "'${_vm}/fetch.sh' '${BINS_VM_CACHE_DIR}' && '${_vm}/build-image.sh' '${CMAKE_BINARY_DIR}' '${BINS_VM_CACHE_DIR}' '${_img}'")
-    set_tests_properties(hil.image PROPERTIES LABELS hil FIXTURES_SETUP hil_image TIMEOUT 300)
+      "'${_vm}/fetch.sh' '${BINS_VM_CACHE_DIR}' && '${_vm}/build-image.sh' '${_fc_build}' '${BINS_VM_CACHE_DIR}' '${_img}'")
+    set_tests_properties(hil.image PROPERTIES LABELS hil FIXTURES_SETUP hil_image
+      FIXTURES_REQUIRED "${_fc_fixture}" TIMEOUT 300)
     add_test(NAME hil.platform COMMAND ${_vm}/run-vm.sh ${_img} ${CMAKE_BINARY_DIR}/vm-run/platform smoke)
     set_tests_properties(hil.platform PROPERTIES LABELS hil FIXTURES_REQUIRED hil_image TIMEOUT 200
       RUN_SERIAL ON)
