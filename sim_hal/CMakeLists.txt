@@ -1,6 +1,6 @@
 # Simulated backend (virtual clock, simulated gyro, recording outputs) and the
 # simulation programs.
-foreach(sub src app)
+foreach(sub src app bench)
   if(sub STREQUAL "app" AND NOT EXISTS ${PROJECT_SOURCE_DIR}/firmware/estimation/CMakeLists.txt)
     continue()
   endif()
