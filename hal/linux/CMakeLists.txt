@@ -5,3 +5,19 @@ add_library(bins_hal_linux_can STATIC socketcan_iface.cpp posix_clock.cpp)
 target_include_directories(bins_hal_linux_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bins_hal_linux_can PUBLIC bins_hal_api PRIVATE bins_strict bins_fw_flight_path)
 # --- end SocketCAN -------------------------------------------------------------
+
+# --- libgpiod discrete lines (issue 4) ----------------------------------------
+# Debounce logic is header-only (gpio_debounce.hpp, also used by the sim lines);
+# the backend needs libgpiod >= 1.6 (v1 API).
+add_library(bins_hal_gpio_logic INTERFACE)
+target_include_directories(bins_hal_gpio_logic INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+pkg_check_modules(GPIOD IMPORTED_TARGET libgpiod>=1.6)
+if(GPIOD_FOUND)
+  add_library(bins_hal_linux_gpio STATIC gpio_discrete.cpp)
+  target_include_directories(bins_hal_linux_gpio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(bins_hal_linux_gpio PUBLIC bins_hal_api PkgConfig::GPIOD
+    PRIVATE bins_strict bins_fw_flight_path)
+else()
+  message(WARNING "libgpiod >= 1.6 not found: the GPIO backend is not built")
+endif()
+# --- end libgpiod -------------------------------------------------------------

@@ -17,3 +17,4 @@ endif()
 add_library(bins_sim_can STATIC sim_can.cpp)
 target_include_directories(bins_sim_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
 target_link_libraries(bins_sim_can PUBLIC bins_hal_api PRIVATE bins_strict bins_fw_flight_path)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim_discrete.cmake)  # issue 4: simulated discrete lines

@@ -2,9 +2,13 @@
 // case (mask 10 deg). Counters: propagations per run, windows.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <memory>
+#include <string>
 
 #include "bins/visibility/constellation.hpp"
+#include "bins/visibility/flag_source.hpp"
 #include "bins/visibility/schedule.hpp"
 
 namespace bv = bins::visibility;
@@ -50,6 +54,51 @@ void run(benchmark::State& state, bool fast) {
 void BM_Fast(benchmark::State& s) { run(s, true); }
 void BM_Scan(benchmark::State& s) { run(s, false); }
 }  // namespace
+
+// Cost of one service() call while a refresh is being built: 66 satellites,
+// 3 stations, 12 mapped pairs, default allowance. Reports the worst call.
+void BM_FlagServiceDuringRefresh(benchmark::State& state) {
+  static auto* src = new bv::VisibilityFlagSource();
+  Case& c = the_case();
+  bv::VisibilityParams p;
+  p.enabled = true;
+  p.tle_files = {"mem"};
+  p.stations = {{"EQ", 0, 0, 0, 10}, {"MID", 45, 10, 200, 10}, {"NORTH", 78, 15, 100, 10}};
+  for (int k = 0; k < 12; ++k) {
+    char name[16];
+    std::snprintf(name, sizeof name, "WALKER-%03d-%03d", k % 6 + 1, k % 11 + 1);
+    p.flags.push_back({name, p.stations[static_cast<std::size_t>(k % 3)].name, static_cast<std::uint32_t>(k)});
+  }
+  p.max_propagations_per_service = static_cast<std::uint32_t>(state.range(0));
+  std::string text;
+  for (std::size_t i = 0; i < c.con.size(); ++i) {
+    char a[70], b[70];
+    bv::format_tle(c.con.sat(i).tle, a, b);
+    text += std::string(c.con.sat(i).tle.name) + "\n" + a + "\n" + b + "\n";
+  }
+  double worst_us = 0, sum_us = 0;
+  long calls = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    src->init(p, {text}, static_cast<bins::hal::UtcNs>(c.t0 * 1e9));
+    double t = c.t0 + 12 * 3600.0;
+    state.ResumeTiming();
+    do {
+      const auto w0 = std::chrono::steady_clock::now();
+      src->service(static_cast<bins::hal::UtcNs>(t * 1e9), 2'000'000);
+      const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - w0).count();
+      worst_us = std::max(worst_us, us);
+      sum_us += us;
+      ++calls;
+      t += 0.04;
+    } while (src->refreshing());
+  }
+  state.counters["worst_service_us"] = worst_us;
+  state.counters["mean_service_us"] = sum_us / static_cast<double>(calls);
+  state.counters["service_calls_per_refresh"] = static_cast<double>(calls) / static_cast<double>(state.iterations());
+  state.counters["worst_slice_props"] = static_cast<double>(src->counters().max_slice_propagations);
+}
+BENCHMARK(BM_FlagServiceDuringRefresh)->Arg(100)->Arg(400)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_Fast)->Arg(1)->Arg(7)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Scan)->Arg(1)->Arg(7)->Iterations(1)->Unit(benchmark::kMillisecond);
