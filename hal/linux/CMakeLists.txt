@@ -17,6 +17,9 @@ if(GPIOD_FOUND)
   target_include_directories(bins_hal_linux_gpio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(bins_hal_linux_gpio PUBLIC bins_hal_api PkgConfig::GPIOD
     PRIVATE bins_strict bins_fw_flight_path)
+  # [gpio] config section loader (init only), for the lead's config hook.
+  add_library(bins_hal_gpio_config STATIC gpio_config.cpp)
+  target_link_libraries(bins_hal_gpio_config PUBLIC bins_hal_linux_gpio bins_config PRIVATE bins_strict)
 else()
   message(WARNING "libgpiod >= 1.6 not found: the GPIO backend is not built")
 endif()

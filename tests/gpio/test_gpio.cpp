@@ -137,3 +137,57 @@ TEST(GpiodDiscrete, MissingChipIsAClearStartupError) {
   EXPECT_EQ(in.levels, 0u);
 }
 #endif
+
+#ifdef BINS_HAVE_GPIOD
+#include <toml++/toml.h>
+
+#include "bins/config/table_reader.hpp"
+#include "gpio_config.hpp"
+
+namespace {
+std::string load_gpio(const std::string& text, bins::hal_linux::GpioParams& p) {
+  auto res = toml::parse(text);
+  if (!res) return "toml parse error";
+  bins::config::ErrorSink err;
+  err.source = "t.toml";
+  bins::config::TableReader root(&res.table(), "", err);
+  bins::hal_linux::load_gpio_section(root, p);
+  return err.message;
+}
+}  // namespace
+
+TEST(GpioConfig, LoadsLinesAndRejectsBadOnes) {
+  bins::hal_linux::GpioParams p;
+  ASSERT_EQ(load_gpio(R"(
+[gpio]
+enabled = true
+chip = "gpiochip0"
+debounce_ms = 20
+liftoff_offset = 7
+liftoff_active_low = true
+[[gpio.output]]
+bit = 3
+offset = 0
+[[gpio.output]]
+signal = "heartbeat"
+offset = 1
+active_low = true
+)", p), "");
+  EXPECT_TRUE(p.enabled);
+  EXPECT_TRUE(p.liftoff_enabled);
+  EXPECT_EQ(p.liftoff_offset, 7u);
+  ASSERT_EQ(p.num_outputs, 2u);
+  EXPECT_EQ(p.outputs[1].bit, static_cast<std::uint32_t>(bins::hal::kOutHeartbeat));
+  EXPECT_TRUE(p.outputs[1].active_low);
+
+  bins::hal_linux::GpioParams q;
+  EXPECT_NE(load_gpio("[gpio]\n[[gpio.output]]\nbit = 40\noffset = 1\n", q).find("gpio.output[0].bit"), std::string::npos);
+  EXPECT_NE(load_gpio("[gpio]\n[[gpio.output]]\nbit = 1\n", q).find("offset"), std::string::npos);
+  EXPECT_NE(load_gpio("[gpio]\n[[gpio.output]]\nbit = 1\noffset = 2\n[[gpio.output]]\nbit = 2\noffset = 2\n", q)
+                .find("used twice"), std::string::npos);
+  EXPECT_NE(load_gpio("[gpio]\nliftoff_offset = 2\n[[gpio.output]]\nbit = 1\noffset = 2\n", q).find("lift-off"),
+            std::string::npos);
+  EXPECT_NE(load_gpio("[gpio]\nchipp = \"x\"\n", q).find("chipp"), std::string::npos);
+  EXPECT_FALSE(q.enabled) << "nothing half-applied";
+}
+#endif

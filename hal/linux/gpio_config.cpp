@@ -1,0 +1,43 @@
+#include "gpio_config.hpp"
+
+#include "bins/config/table_reader.hpp"
+
+namespace bins::hal_linux {
+
+void load_gpio_section(bins::config::TableReader& root, GpioParams& out) {
+  if (!root.has("gpio")) return;
+  bins::config::TableReader t = root.sub("gpio");
+  GpioParams p = out;
+  t.boolean("enabled", p.enabled);
+  t.string("chip", p.chip, 64);
+  t.number("debounce_ms", p.debounce_ms, 0.0, 1000.0);
+  if (t.has("liftoff_offset")) {
+    p.liftoff_enabled = true;
+    t.integer("liftoff_offset", p.liftoff_offset, 0, 1023);
+  }
+  t.boolean("liftoff_active_low", p.liftoff_active_low);
+  p.num_outputs = 0;
+  t.table_array("output", p.outputs.size(), [&](bins::config::TableReader& o, std::size_t i) {
+    GpioOutputLine l;
+    if (o.has("bit") == o.has("signal")) o.fail("bit", "give exactly one of 'bit' (0..31) or 'signal'");
+    o.integer("bit", l.bit, 0, 31);
+    int sig = 0;
+    if (o.has("signal")) {
+      o.choice("signal", sig, {"heartbeat", "navigate", "healthy"});
+      l.bit = hal::kOutHeartbeat + static_cast<std::uint32_t>(sig);
+    }
+    if (!o.has("offset")) o.fail("offset", "is required");
+    o.integer("offset", l.offset, 0, 1023);
+    o.boolean("active_low", l.active_low);
+    p.outputs[i] = l;
+    p.num_outputs = static_cast<std::uint32_t>(i + 1);
+  });
+  if (!t.failed()) {
+    const std::string e = validate(p);
+    if (!e.empty()) t.fail("output", e);
+  }
+  t.finish();
+  if (!t.failed()) out = p;
+}
+
+}  // namespace bins::hal_linux
