@@ -226,3 +226,45 @@ TEST(Station, RangeChecks) {
   EXPECT_EQ(bv::make_station("X", 0, 0, 0, 90, s), bv::StationError::kMask);
   EXPECT_EQ(bv::make_station("", 0, 0, 0, 0, s), bv::StationError::kName);
 }
+
+TEST(Grouping, ShellsPlanesAndTolerances) {
+  auto c = std::make_unique<bv::Constellation>();
+  bv::Sgp4Error e;
+  // Walker-like 2 planes x 2 satellites (RAAN 0/180) + an odd inclination + an odd mean motion.
+  const bv::Tle s[] = {
+      make_tle("A1", 1, 60.0, 0.0, 0.001, 0, 0, 14.0),   make_tle("A2", 2, 60.0, 0.0, 0.001, 0, 180, 14.0),
+      make_tle("B1", 3, 60.0, 180.0, 0.001, 0, 90, 14.0), make_tle("B2", 4, 60.02, 180.0, 0.001, 0, 270, 14.0),
+      make_tle("C", 5, 61.0, 0.0, 0.001, 0, 0, 14.0),     make_tle("D", 6, 60.0, 0.0, 0.001, 0, 0, 14.1)};
+  for (const auto& t : s) ASSERT_EQ(c->add(t, e), bv::AddStatus::kOk);
+  c->group();
+  ASSERT_EQ(c->family_count(), 3u);
+  EXPECT_EQ(c->family(0).planes, 2u);
+  EXPECT_EQ(c->family(0).satellites, 4u) << "0.02 deg inclination difference is within tolerance";
+  EXPECT_TRUE(c->family(0).shifted);
+  EXPECT_EQ(c->sat(2).family, c->sat(0).family);
+  EXPECT_NEAR(c->sat(2).raan_offset_rad, bv::kPi, 1e-12);
+  EXPECT_NE(c->sat(4).family, c->sat(0).family);
+  EXPECT_NE(c->sat(5).family, c->sat(0).family);
+  EXPECT_FALSE(c->family(c->sat(4).family).shifted);
+}
+
+TEST(Walker, GeneratesTheDeltaPattern) {
+  bv::WalkerParams p;
+  p.total = 24; p.planes = 3; p.phasing = 1; p.altitude_km = 1414; p.inclination_deg = 52;
+  p.epoch_unix_s = t0();
+  bv::Tle tl[24];
+  ASSERT_EQ(bv::walker_delta(p, tl, 24), bv::WalkerError::kOk);
+  EXPECT_DOUBLE_EQ(tl[8].raan_deg, 120.0);
+  EXPECT_DOUBLE_EQ(tl[9].mean_anomaly_deg, 45.0 + 15.0);  // slot 1 of plane 1: 360/8 + F*360/T
+  const double a = 6378.135 + 1414.0;  // Kepler: n = sqrt(mu / a^3)
+  EXPECT_NEAR(tl[0].mean_motion_rev_per_day, std::sqrt(398600.8 / (a * a * a)) * 86400.0 / (2 * bv::kPi), 1e-7);
+  EXPECT_STREQ(tl[23].name, "WALKER-003-008");
+  p.phasing = 3;
+  EXPECT_EQ(bv::walker_delta(p, tl, 24), bv::WalkerError::kPhasing);
+  p.phasing = 1; p.planes = 5;
+  EXPECT_EQ(bv::walker_delta(p, tl, 24), bv::WalkerError::kPlanes);
+  p.planes = 3; p.altitude_km = 100;
+  EXPECT_EQ(bv::walker_delta(p, tl, 24), bv::WalkerError::kAltitude);
+  p.altitude_km = 1414;
+  EXPECT_EQ(bv::walker_delta(p, tl, 10), bv::WalkerError::kCapacity);
+}
