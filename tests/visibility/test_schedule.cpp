@@ -268,3 +268,36 @@ TEST(Walker, GeneratesTheDeltaPattern) {
   p.altitude_km = 1414;
   EXPECT_EQ(bv::walker_delta(p, tl, 10), bv::WalkerError::kCapacity);
 }
+
+// Random orbits (LEO..HEO, any inclination, e up to 0.7) and random stations:
+// fast must find exactly the scan's windows (fixed seeds; 24 h each).
+class RandomOrbits : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(RandomOrbits, FastEqualsScan) {
+  unsigned s = GetParam() * 2654435761u + 12345u;
+  auto rnd = [&s]() {
+    s = s * 1664525u + 1013904223u;
+    return static_cast<double>(s >> 8) / 16777216.0;
+  };
+  auto w = std::make_unique<World>();
+  for (int k = 0; k < 4; ++k) {
+    bv::Station st;
+    char name[16];
+    std::snprintf(name, sizeof name, "R%d", k);
+    ASSERT_EQ(bv::make_station(name, -85.0 + 170.0 * rnd(), -180.0 + 360.0 * rnd(), 3000.0 * rnd(), 15.0 * rnd(), st),
+              bv::StationError::kOk);
+    w->st.push_back(st);
+  }
+  for (int k = 0; k < 8; ++k) {
+    const double n = 1.0 + 15.0 * rnd();  // rev/day
+    const double a = std::cbrt(398600.8 / std::pow(n * 2 * bv::kPi / 86400.0, 2));
+    const double emax = std::max(0.0, std::min(0.7, 1.0 - (6378.0 + 250.0) / a));
+    char name[16];
+    std::snprintf(name, sizeof name, "RND%d", k);
+    add(*w, make_tle(name, 94000u + static_cast<unsigned>(k), 180.0 * rnd(), 360.0 * rnd(), emax * rnd(),
+                     360.0 * rnd(), 360.0 * rnd(), n));
+  }
+  compare(*w, 24.0, 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, RandomOrbits, ::testing::Values(1u, 2u, 3u, 4u));  // 1..40 pass too

@@ -184,3 +184,38 @@ TEST(Tle, EpochToUnix) {
   t.epoch_day = 1.0;
   EXPECT_DOUBLE_EQ(bv::tle_epoch_unix_s(t), 0.0);
 }
+
+// Mutation smoke test of the byte-buffer entry point (the future fuzz target):
+// any mutation is either rejected with a named field or parses to in-range values.
+TEST(Tle, RandomMutationsNeverHalfParse) {
+  const std::string good = std::string(kIssName) + "\n" + kIss1 + "\n" + kIss2 + "\n";
+  unsigned s = 7;
+  int rejected = 0;
+  for (int it = 0; it < 20000; ++it) {
+    std::string b = good;
+    const int nmut = 1 + static_cast<int>((s >> 3) % 3);
+    for (int k = 0; k < nmut; ++k) {
+      s = s * 1664525u + 1013904223u;
+      const std::size_t pos = (s >> 8) % b.size();
+      s = s * 1664525u + 1013904223u;
+      b[pos] = static_cast<char>((s >> 16) & 0xff);
+    }
+    bv::Tle out[2];
+    std::size_t n = 0;
+    const auto e = bv::parse_tle_buffer(b.data(), b.size(), out, 2, n);
+    if (e.code != bv::TleError::kOk) {
+      ++rejected;
+      EXPECT_NE(std::string(e.field), "");
+      continue;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_GE(out[i].eccentricity, 0.0);
+      EXPECT_LT(out[i].eccentricity, 1.0);
+      EXPECT_GE(out[i].inclination_deg, 0.0);
+      EXPECT_LE(out[i].inclination_deg, 180.0);
+      EXPECT_GT(out[i].mean_motion_rev_per_day, 0.0);
+      EXPECT_GE(out[i].epoch_day, 1.0);
+    }
+  }
+  EXPECT_GT(rejected, 15000) << "checksums catch almost every digit change";
+}
