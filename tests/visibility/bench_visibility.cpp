@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <memory>
 #include <string>
 
@@ -56,7 +57,8 @@ void BM_Scan(benchmark::State& s) { run(s, false); }
 }  // namespace
 
 // Cost of one service() call while a refresh is being built: 66 satellites,
-// 3 stations, 12 mapped pairs, default allowance. Reports the worst call.
+// 3 stations, 12 mapped pairs; arg = max_propagations_per_service. Reports
+// the worst call's thread CPU time, split by slice kind.
 void BM_FlagServiceDuringRefresh(benchmark::State& state) {
   static auto* src = new bv::VisibilityFlagSource();
   Case& c = the_case();
@@ -76,17 +78,25 @@ void BM_FlagServiceDuringRefresh(benchmark::State& state) {
     bv::format_tle(c.con.sat(i).tle, a, b);
     text += std::string(c.con.sat(i).tle.name) + "\n" + a + "\n" + b + "\n";
   }
-  double worst_us = 0, sum_us = 0;
+  double worst_us = 0, sum_us = 0, first_us = 0, last_us = 0, mid_worst_us = 0;
   long calls = 0;
   for (auto _ : state) {
     state.PauseTiming();
     src->init(p, {text}, static_cast<bins::hal::UtcNs>(c.t0 * 1e9));
     double t = c.t0 + 12 * 3600.0;
     state.ResumeTiming();
+    long k = 0;
     do {
-      const auto w0 = std::chrono::steady_clock::now();
+      // Thread CPU time: on a shared machine wall time mostly measures preemption.
+      timespec a{}, b{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
       src->service(static_cast<bins::hal::UtcNs>(t * 1e9), 2'000'000);
-      const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - w0).count();
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+      const double us = static_cast<double>(b.tv_sec - a.tv_sec) * 1e6 + static_cast<double>(b.tv_nsec - a.tv_nsec) * 1e-3;
+      if (k == 0) first_us = std::max(first_us, us);        // plane intervals
+      else if (!src->refreshing()) last_us = std::max(last_us, us);  // change list (sort)
+      else mid_worst_us = std::max(mid_worst_us, us);      // pair slices
+      ++k;
       worst_us = std::max(worst_us, us);
       sum_us += us;
       ++calls;
@@ -94,6 +104,9 @@ void BM_FlagServiceDuringRefresh(benchmark::State& state) {
     } while (src->refreshing());
   }
   state.counters["worst_service_us"] = worst_us;
+  state.counters["prepare_us"] = first_us;
+  state.counters["finish_us"] = last_us;
+  state.counters["worst_pair_slices_us"] = mid_worst_us;
   state.counters["mean_service_us"] = sum_us / static_cast<double>(calls);
   state.counters["service_calls_per_refresh"] = static_cast<double>(calls) / static_cast<double>(state.iterations());
   state.counters["worst_slice_props"] = static_cast<double>(src->counters().max_slice_propagations);
