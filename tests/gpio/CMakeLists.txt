@@ -14,3 +14,7 @@ if(TARGET bins_hal_linux_gpio)
   target_compile_definitions(test_gpio PRIVATE BINS_HAVE_GPIOD=1)
 endif()
 gtest_discover_tests(test_gpio PROPERTIES LABELS unit)
+# The HAL backends are built without RTTI; UBSan's vptr check would need typeinfo.
+if(BINS_SANITIZE)
+  target_compile_options(test_gpio PRIVATE -fno-sanitize=vptr)
+endif()

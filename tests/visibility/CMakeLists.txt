@@ -32,3 +32,8 @@ if(BINS_BUILD_BENCHMARKS)
   add_executable(bench_visibility bench_visibility.cpp)
   target_link_libraries(bench_visibility PRIVATE bins_visibility benchmark::benchmark bins_warnings)
 endif()
+
+# The firmware is built without RTTI; UBSan's vptr check would need typeinfo.
+if(BINS_SANITIZE)
+  target_compile_options(test_visibility_flags PRIVATE -fno-sanitize=vptr)
+endif()
