@@ -513,19 +513,24 @@ ScheduleStatus Scheduler::fast_pair(std::size_t i, std::size_t k, WindowList& ou
   const Bounds& bd = bounds_[i];
   const double lam_lim = lambda_limit(i, k);
   const double h = bd.h_near_s;
-  // Period step: visibility needs the in-plane angle du within lim_u of 0
-  // (lambda >= |du| up to the out-of-plane margin). du grows at most at
-  // rate_max, and only grows when the slowest in-plane motion beats the
-  // plane's rotation under the station; then no pass can start before du
-  // has wrapped round to 2pi - lim_u.
+  // Period step. With du the in-plane angle from the station's projection
+  // onto the satellite's mean plane to the satellite, lambda >= |du| up to the
+  // out-of-plane margin (spherical triangle), so no visibility while du stays
+  // in (lim_u, 2pi - lim_u). du' = in-plane rate of the satellite (inertial,
+  // in [h_min/r_max^2, h_max/r_min^2], plus node drift) minus that of the
+  // station's projection, which inside a plane interval (|beta| <= B) is at
+  // most (earth rate + node rate) / cos B. When du' > 0 throughout, du only
+  // grows: no pass before it wraps round to 2pi - lim_u.
   const Sgp4& g = si.sgp4;
   const double node_rate = std::fabs(g.raan_rate_rad_min()) / 60.0;
   const double a_km = g.semi_major_axis_er() * Sgp4Constants::kRadiusKm;
   const double h_min = 0.95 * std::sqrt(Sgp4Constants::kMu * a_km * (1.0 - g.ecc() * g.ecc()));
-  const double rate_min = h_min / (bd.r_max_km * bd.r_max_km) - kEarthRateRadS - node_rate;
-  const double rate_max = bd.omega_max + node_rate;
+  const double plane_b = lambda_limit(ref, k) + bounds_[ref].out_of_plane_rad + kRadPerDeg;
+  const double proj_rate = plane_b < 80.0 * kRadPerDeg ? (kEarthRateRadS + node_rate) / std::cos(plane_b) : 1e9;
+  const double rate_min = h_min / (bd.r_max_km * bd.r_max_km) - node_rate - proj_rate;
+  const double rate_max = (bd.omega_max - kEarthRateRadS) + node_rate + proj_rate;
   const double lim_u = lam_lim + 2.0 * bd.out_of_plane_rad + kRadPerDeg;
-  const bool period_step = rate_min > 0.0 && lim_u < kPi;
+  const bool period_step = rate_min > 0.0 && lam_lim + bd.out_of_plane_rad < 0.5 * kPi - kRadPerDeg;
   Tracker tr;
   tr.s = this;
   tr.sat = i;
