@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
 # Black-box tests of bins-sim and bins-replay: replay is sample-exact, same
 # seed gives the same bits, bad input gives a clear error and no output.
-# Usage: sim_cli_test.sh BIN_DIR WORK_DIR
+# Usage: sim_cli_test.sh BIN_DIR WORK_DIR [EMULATOR...]
+# (cross builds pass their CMAKE_CROSSCOMPILING_EMULATOR as the trailing words)
 set -u
-BIN=$1; W=$2
+BIN_DIR=$1; W=$2; shift 2
+EMU=("$@")
+sim_bin()    { "${EMU[@]}" "$BIN_DIR/bins-sim" "$@"; }
+replay_bin() { "${EMU[@]}" "$BIN_DIR/bins-replay" "$@"; }
 rm -rf "$W"; mkdir -p "$W"
 fails=0; passes=0
 ok()   { echo "PASS: $*"; passes=$((passes + 1)); }
@@ -15,8 +19,8 @@ expect_fail() {  # NAME PATTERN CMD...: CMD must exit non-zero and print PATTERN
 }
 
 for f in paper flight flight-agnostic; do
-  "$BIN/bins-sim" --filter "$f" --runs 1 --seed 7 --no-plot --quiet --out "$W/$f" || bad "bins-sim $f"
-  "$BIN/bins-replay" "$W/$f/gyro.csv" --filter "$f" --liftoff-s 60 --out "$W/$f/replay.csv" 2>/dev/null \
+  sim_bin --filter "$f" --runs 1 --seed 7 --no-plot --quiet --out "$W/$f" || bad "bins-sim $f"
+  replay_bin "$W/$f/gyro.csv" --filter "$f" --liftoff-s 60 --out "$W/$f/replay.csv" 2>/dev/null \
     || bad "bins-replay $f"
   # errors.csv: est columns 6-8, sigma 9-11, mode 12; replay: t,w(3),s(3),mode
   if diff <(cut -d, -f6-12 "$W/$f/errors.csv" | tail -n +2) \
@@ -27,8 +31,8 @@ for f in paper flight flight-agnostic; do
   fi
 done
 
-"$BIN/bins-sim" --filter flight --runs 3 --seed 7 --no-plot --quiet --jobs 1 --out "$W/a" || bad "run a"
-"$BIN/bins-sim" --filter flight --runs 3 --seed 7 --no-plot --quiet --jobs 2 --out "$W/b" || bad "run b"
+sim_bin --filter flight --runs 3 --seed 7 --no-plot --quiet --jobs 1 --out "$W/a" || bad "run a"
+sim_bin --filter flight --runs 3 --seed 7 --no-plot --quiet --jobs 2 --out "$W/b" || bad "run b"
 if cmp -s "$W/a/errors.csv" "$W/b/errors.csv" && \
    diff <(grep -v wall_time "$W/a/summary.json" | sed 's/"wall_time_s": [0-9.e+-]*//') \
         <(grep -v wall_time "$W/b/summary.json" | sed 's/"wall_time_s": [0-9.e+-]*//') >/dev/null; then
@@ -36,28 +40,28 @@ if cmp -s "$W/a/errors.csv" "$W/b/errors.csv" && \
 else
   bad "same seed gave different output"
 fi
-"$BIN/bins-sim" --filter flight --runs 1 --seed 8 --no-plot --quiet --out "$W/c" || bad "run c"
+sim_bin --filter flight --runs 1 --seed 8 --no-plot --quiet --out "$W/c" || bad "run c"
 cmp -s "$W/a/errors.csv" "$W/c/errors.csv" && bad "a different seed gave the same errors.csv" || ok "different seed, different draws"
 
 printf '[filter]\nkind = "flight"\n[filter.paper]\nmeasurement_noise_dps2 = -1\n' >"$W/bad1.toml"
-expect_fail "bad config: out of range" "filter.paper.measurement_noise_dps2" "$BIN/bins-sim" --config "$W/bad1.toml" --out "$W/x1"
+expect_fail "bad config: out of range" "filter.paper.measurement_noise_dps2" sim_bin --config "$W/bad1.toml" --out "$W/x1"
 printf '[executive]\nperiod_ms = 40\n' >"$W/bad2.toml"
-expect_fail "bad config: unknown key" "unknown key" "$BIN/bins-replay" "$W/flight/gyro.csv" --config "$W/bad2.toml"
+expect_fail "bad config: unknown key" "unknown key" replay_bin "$W/flight/gyro.csv" --config "$W/bad2.toml"
 printf '[executive]\nperiod_s = "x"\n' >"$W/bad3.toml"
-expect_fail "bad config: wrong type" "must be a number" "$BIN/bins-sim" --config "$W/bad3.toml" --out "$W/x3"
+expect_fail "bad config: wrong type" "must be a number" sim_bin --config "$W/bad3.toml" --out "$W/x3"
 [ -e "$W/x1/summary.json" ] || [ -e "$W/x3/summary.json" ] && bad "output written despite bad config" || ok "no output on bad config"
 
 printf 't_s,gx_dps,gy_dps\n0.04,0,0\n' >"$W/c1.csv"
-expect_fail "bad csv: missing column" "missing column 'gz_dps'" "$BIN/bins-replay" "$W/c1.csv" --out "$W/r1.csv"
+expect_fail "bad csv: missing column" "missing column 'gz_dps'" replay_bin "$W/c1.csv" --out "$W/r1.csv"
 printf 't_s,gx_dps,gy_dps,gz_dps\n0.04,0,0,0\n0.08,zz,0,0\n' >"$W/c2.csv"
-expect_fail "bad csv: non-numeric" "line 3" "$BIN/bins-replay" "$W/c2.csv" --out "$W/r2.csv"
+expect_fail "bad csv: non-numeric" "line 3" replay_bin "$W/c2.csv" --out "$W/r2.csv"
 printf 't_s,gx_dps,gy_dps,gz_dps\n0.08,0,0,0\n0.04,0,0,0\n' >"$W/c3.csv"
-expect_fail "bad csv: non-monotonic time" "not after" "$BIN/bins-replay" "$W/c3.csv" --out "$W/r3.csv"
+expect_fail "bad csv: non-monotonic time" "not after" replay_bin "$W/c3.csv" --out "$W/r3.csv"
 printf 't_s,gx_dps,gy_dps,gz_dps\n0.04,NaN,0,0\n' >"$W/c4.csv"
-expect_fail "bad csv: NaN" "non-finite" "$BIN/bins-replay" "$W/c4.csv" --out "$W/r4.csv"
+expect_fail "bad csv: NaN" "non-finite" replay_bin "$W/c4.csv" --out "$W/r4.csv"
 ls "$W"/r?.csv >/dev/null 2>&1 && bad "partial output written for a bad CSV" || ok "no partial output on bad CSV"
-expect_fail "replay: lift-off before the input" "before the input starts" "$BIN/bins-replay" "$W/flight/gyro.csv" --liftoff-s -5 --out "$W/r5.csv"
-expect_fail "bins-sim: bad dropout spec" "START_S:LEN_S" "$BIN/bins-sim" --dropout 10 --out "$W/x4"
+expect_fail "replay: lift-off before the input" "before the input starts" replay_bin "$W/flight/gyro.csv" --liftoff-s -5 --out "$W/r5.csv"
+expect_fail "bins-sim: bad dropout spec" "START_S:LEN_S" sim_bin --dropout 10 --out "$W/x4"
 
 echo "sim_cli: $passes passed, $fails failed"
 [ "$fails" = 0 ]

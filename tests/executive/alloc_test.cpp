@@ -164,7 +164,8 @@ TEST(NoHeapAfterInitControl, HookCatchesAnAllocationInTheLoop) {
 
 // Negative control 2: Eigen refuses a dynamic allocation while forbidden.
 TEST(NoHeapAfterInitControl, EigenRuntimeNoMallocAsserts) {
-  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  // "fast" forks without re-exec, which also works under qemu-user.
+  GTEST_FLAG_SET(death_test_style, "fast");
   EXPECT_DEATH(
       {
         Eigen::internal::set_is_malloc_allowed(false);
