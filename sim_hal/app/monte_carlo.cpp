@@ -176,8 +176,8 @@ RunTotals run_one(const McOptions& opt, std::uint32_t run, RunAccumulator& acc, 
   ex.start_at(0);
   const double total_s = p.sim.duration_s > 0.0 ? p.sim.duration_s : p.sim.pad_s + p.program.end_s;
   const auto ticks = static_cast<std::uint64_t>(std::llround(total_s / p.executive.period_s));
-  if (rows != nullptr) rows->reserve(ticks + 1);
-  if (samples != nullptr) samples->reserve(ticks + 1);
+  if (rows != nullptr) rows->reserve(static_cast<std::size_t>(ticks + 1));
+  if (samples != nullptr) samples->reserve(static_cast<std::size_t>(ticks + 1));
   RunTotals t;
   Mode prev = ex.mode();
   alloc::begin_counting();
