@@ -32,11 +32,16 @@ for f in paper flight flight-agnostic; do
 done
 
 sim_bin --filter flight --runs 3 --seed 7 --no-plot --quiet --jobs 1 --out "$W/a" || bad "run a"
-sim_bin --filter flight --runs 3 --seed 7 --no-plot --quiet --jobs 2 --out "$W/b" || bad "run b"
+# qemu-user 7.2 on this kind of host crashes (arm) or hangs (aarch64) in any
+# multi-threaded program (reproduced with a 5-line std::thread program), so
+# under emulation the second run is single-threaded too: it still proves
+# same seed -> same bits; the 1-vs-2-thread leg runs on the host build.
+JOBS_B=2; [ ${#EMU[@]} -gt 0 ] && JOBS_B=1
+sim_bin --filter flight --runs 3 --seed 7 --no-plot --quiet --jobs "$JOBS_B" --out "$W/b" || bad "run b"
 if cmp -s "$W/a/errors.csv" "$W/b/errors.csv" && \
-   diff <(grep -v wall_time "$W/a/summary.json" | sed 's/"wall_time_s": [0-9.e+-]*//') \
-        <(grep -v wall_time "$W/b/summary.json" | sed 's/"wall_time_s": [0-9.e+-]*//') >/dev/null; then
-  ok "same seed, same bits (errors.csv and summary.json, 1 vs 2 worker threads)"
+   diff <(sed 's/"wall_time_s": [0-9.e+-]*//' "$W/a/summary.json") \
+        <(sed 's/"wall_time_s": [0-9.e+-]*//' "$W/b/summary.json") >/dev/null; then
+  ok "same seed, same bits (errors.csv and summary.json, 1 vs $JOBS_B worker thread(s))"
 else
   bad "same seed gave different output"
 fi

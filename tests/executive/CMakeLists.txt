@@ -18,5 +18,12 @@ if(NOT BINS_SANITIZE)
   target_include_directories(bins_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/sim_hal/include)
   target_compile_options(bins_alloc_test PRIVATE -UNDEBUG -O1)
   target_link_libraries(bins_alloc_test PRIVATE bins_fw_options bins_test_main)
-  gtest_discover_tests(bins_alloc_test DISCOVERY_MODE PRE_TEST)
+  if(CMAKE_CROSSCOMPILING)
+    # The Eigen negative control is a death test (fork); qemu-user 7.2 here
+    # crashes in forked/threaded children, so it runs on the host build only.
+    gtest_discover_tests(bins_alloc_test DISCOVERY_MODE PRE_TEST
+      TEST_FILTER "-NoHeapAfterInitControl.EigenRuntimeNoMallocAsserts")
+  else()
+    gtest_discover_tests(bins_alloc_test DISCOVERY_MODE PRE_TEST)
+  endif()
 endif()
