@@ -24,7 +24,7 @@ FilterConfigStatus FlightFilter::configure(const FlightFilterParams& p, const Fl
   if (!finite_in(p.measurement_noise_dps2, 1e-12, 100.0) || !finite_in(p.bias_sigma_dps, 1e-9, 10.0) ||
       !finite_in(p.drift_sigma_deg_per_sqrt_s, 0.0, 10.0) || !finite_in(p.drift_time_floor_s, 1e-6, 1e3) ||
       !finite_in(p.bias_process_noise_dps2, 0.0, 1.0) || !finite_in(p.rate_process_noise_dps2, 0.0, 1.0) ||
-      !finite_in(p.stage_step_sigma_dps, 0.0, 100.0) || !finite_in(p.liftoff_rate_sigma_dps, 0.0, 100.0) ||
+      !finite_in(p.stage_step_sigma_dps, 0.0, 100.0) || !finite_in(p.stage_step_fraction, 0.0, 10.0) || !finite_in(p.liftoff_rate_sigma_dps, 0.0, 100.0) ||
       !finite_in(p.scale_factor_sigma, 0.0, 0.5) || !finite_in(p.misalignment_sigma_rad, 0.0, 0.5)) {
     return FilterConfigStatus::kBadNoise;
   }
@@ -65,6 +65,7 @@ void FlightFilter::reset() {
   aligned_ = false;
   reopened_ = false;
   last_d2_ = 0.0;
+  gated_run_ = 0;
   pd_check_countdown_ = kPdCheckEvery;
   detection_ = StepDetection{};
 }
@@ -91,13 +92,15 @@ void FlightFilter::apply_event(int stage) {
   if (kind_ == FilterKind::kFlight) {
     const Vec3 d = program_.stages[si].rate_dps - applied_nominal_;
     applied_nominal_ = program_.stages[si].rate_dps;
-    const double v = params_.stage_step_sigma_dps * params_.stage_step_sigma_dps;
+    double vmax = 0.0;
     for (int i = 0; i < 3; ++i) {
       Axis& a = ax_[static_cast<std::size_t>(i)];
+      const double sg = params_.stage_step_sigma_dps + params_.stage_step_fraction * std::abs(d[i]);
       a.x[kStateRate] += d[i];
-      a.p(kStateRate, kStateRate) += v;
+      a.p(kStateRate, kStateRate) += sg * sg;
+      vmax = std::max(vmax, sg);
     }
-    if (v > 0.0) {
+    if (vmax > 0.0) {
       reopened_ = true;
       ++counters_.reopenings;
     }
@@ -135,7 +138,7 @@ void FlightFilter::glr_push(Axis& a, double nn, double nu, double inc) {
   if (a.count < kGlrBuffer) ++a.count;
 }
 
-bool FlightFilter::detect_step(Axis& a, int axis, double t_s) {
+bool FlightFilter::detect_step(Axis& a, int axis, double t_s, double hd) {
   double best = 0.0;
   for (int w = 0; w < kGlrWindows; ++w) {
     const int len = kGlrWindowLen[static_cast<std::size_t>(w)];
@@ -171,7 +174,6 @@ bool FlightFilter::detect_step(Axis& a, int axis, double t_s) {
 
   a.x[kStateRate] += step - cum_inc;
   // New rate error = -(bias error + drift error * h) + consider . rate + mean noise.
-  const double hd = 1.0 / std::sqrt(std::max(t_s, params_.drift_time_floor_s));
   const Vec3 g(0.0, 1.0, hd);
   const Vec3 wv = rate_dps();
   const Vec3 pg = a.p * g;
@@ -234,6 +236,18 @@ void FlightFilter::check_pd(Axis& a) {
   ++counters_.covariance_repairs;
 }
 
+double FlightFilter::drift_regressor(const FilterInput& in) const {
+  double t = in.t_s;
+  if (in.in_flight && params_.drift_time_origin != DriftTimeOrigin::kPowerOn) {
+    t = in.flight_time_s;
+    const int st = stages_.stage();
+    if (params_.drift_time_origin == DriftTimeOrigin::kStageStart && kind_ == FilterKind::kFlight && st >= 0) {
+      t -= program_.stages[static_cast<std::size_t>(st)].start_s;
+    }
+  }
+  return 1.0 / std::sqrt(std::max(t, params_.drift_time_floor_s));
+}
+
 StepResult FlightFilter::step(const FilterInput& in) {
   ++counters_.steps;
   reopened_ = false;
@@ -259,7 +273,7 @@ StepResult FlightFilter::step(const FilterInput& in) {
   }
 
   const Vec3 z = cal_inv_ * (in.z_dps - cal_bias_);
-  const double hd = 1.0 / std::sqrt(std::max(in.t_s, params_.drift_time_floor_s));
+  const double hd = drift_regressor(in);
   const Vec3 h(1.0, 1.0, hd);
   const Vec3 wv = rate_dps();  // consider sensitivity: prior rate estimate
   const double r = params_.measurement_noise_dps2;
@@ -282,25 +296,53 @@ StepResult FlightFilter::step(const FilterInput& in) {
   const bool glr = kind_ == FilterKind::kFlightAgnostic && in_flight_;
   std::array<bool, 3> skip{};
   if (glr) {
+    // Gated samples carry no information into the GLR (an outlier burst must
+    // not look like a step); a step too large to pass the gate shows up as a
+    // run of gated samples instead (below).
     for (int i = 0; i < 3; ++i) {
       const auto ii = static_cast<std::size_t>(i);
       const double sd = std::sqrt(s[ii]);
-      glr_push(ax_[ii], clampd(nu[ii] / sd, params_.glr_clip_sigma), clampd(nu[ii], params_.glr_clip_sigma * sd),
-               0.0);
-      skip[ii] = detect_step(ax_[ii], i, in.t_s);
+      if (gated) {
+        glr_push(ax_[ii], 0.0, 0.0, 0.0);
+      } else {
+        glr_push(ax_[ii], clampd(nu[ii] / sd, params_.glr_clip_sigma), clampd(nu[ii], params_.glr_clip_sigma * sd), 0.0);
+        skip[ii] = detect_step(ax_[ii], i, in.t_s, hd);
+      }
     }
   }
   if (gated) {
     ++counters_.rejected_gate;
+    ++gated_run_;
+    if (glr && gated_run_ >= kGatedRunForStep) {
+      // Persistent rejection in flight: a step beyond the gate. Re-open the
+      // rate of every axis whose own innovation is gate-sized.
+      for (int i = 0; i < 3; ++i) {
+        const auto ii = static_cast<std::size_t>(i);
+        if (nu[ii] * nu[ii] / s[ii] > params_.gate_chi2 / 3.0) {
+          ax_[ii].p(kStateRate, kStateRate) += nu[ii] * nu[ii];
+          glr_clear(ax_[ii]);
+          ++detection_.count;
+          detection_.detected_t_s = in.t_s;
+          detection_.change_t_s = in.t_s - (gated_run_ - 1) * 0.04;
+          detection_.axis = i;
+          detection_.step_dps = nu[ii];
+          ++counters_.steps_detected;
+          ++counters_.reopenings;
+          reopened_ = true;
+        }
+      }
+      gated_run_ = 0;
+    }
     for (Axis& a : ax_) bound(a);
     return StepResult::kRejectedGate;
   }
+  gated_run_ = 0;
   for (int i = 0; i < 3; ++i) {
     const auto ii = static_cast<std::size_t>(i);
     Axis& a = ax_[ii];
     if (skip[ii]) continue;
     Vec3 k = u[ii] / s[ii];
-    if (in_flight_) k[kStateBias] = k[kStateDrift] = 0.0;  // b, d: consider states in flight
+    if (in_flight_ && !params_.update_bias_in_flight) k[kStateBias] = k[kStateDrift] = 0.0;  // consider states
     const Mat3 am = Mat3::Identity() - k * h.transpose();
     const Vec3 aw = am * pxw[ii];
     // Joseph form with consider terms (valid for any gain k).

@@ -29,11 +29,12 @@ double worst_ratio(const McResult& r, bool settled) {
   static constexpr double kBand[] = {0.083, 0.066, 0.056};
   double w = 0;
   for (std::size_t s = 0; s < 3 && s < r.stages.size(); ++s) {
+    double m = 0;  // the band bounds the error vector: worst axis
     for (int i = 0; i < 3; ++i) {
-      const double m = settled ? r.stages[s].settled_max_abs[static_cast<std::size_t>(i)]
-                               : r.stages[s].max_abs[static_cast<std::size_t>(i)];
-      w = std::max(w, std::abs(m / kBand[s] - 1.0));
+      m = std::max(m, settled ? r.stages[s].settled_max_abs[static_cast<std::size_t>(i)]
+                              : r.stages[s].max_abs[static_cast<std::size_t>(i)]);
     }
+    w = std::max(w, std::abs(m / kBand[s] - 1.0));
   }
   return w;
 }
@@ -98,7 +99,7 @@ int interpretations(McConfig base, const std::string& file, const std::string& c
 int main(int argc, char** argv) {
   CLI::App app{"Monte-Carlo of one rate filter on the paper's truth (no executive)"};
   McConfig c;
-  std::string kind = "paper", units = "radians", origin = "power-on", start = "power-on", matrix = "identity";
+  std::string kind = "paper", units = "radians", origin = "liftoff", start = "power-on", matrix = "identity";
   std::string interp_file;
   bool restart = c.params.filter.paper.restart_at_stage;
   FlightFilterParams& f = c.params.filter.flight;
@@ -115,13 +116,20 @@ int main(int argc, char** argv) {
   app.add_option("--rate-q", f.rate_process_noise_dps2, "flight: rate process noise per sample, deg^2/s^2");
   app.add_option("--bias-q", f.bias_process_noise_dps2, "flight: bias process noise per sample");
   app.add_option("--step-sigma", f.stage_step_sigma_dps, "flight: 1-sigma added at program events");
+  app.add_option("--step-fraction", f.stage_step_fraction, "flight: plus this fraction of |step| at events");
+  app.add_option("--liftoff-sigma", f.liftoff_rate_sigma_dps, "agnostic: rate sigma opened at lift-off");
   app.add_option("--step-threshold", f.step_threshold, "agnostic: GLR threshold");
   app.add_option("--gate", f.gate_chi2, "gate chi2 (3 dof)");
   app.add_option("--drift-sigma", f.drift_sigma_deg_per_sqrt_s, "flight: drift prior sigma, deg/sqrt(s)");
+  bool upd = f.update_bias_in_flight;
+  app.add_option("--update-bias-in-flight", upd, "flight: keep estimating b, d after lift-off");
   app.add_option("--sf-sigma", f.scale_factor_sigma, "flight: consider scale-factor sigma");
+  app.add_flag("--trace", c.trace, "print reopenings and new settled maxima");
   app.add_option("--interpretations", interp_file, "sweep the paper's open settings, write markdown here");
   CLI11_PARSE(app, argc, argv);
   c.params.filter.kind = kKinds.at(kind);
+  f.update_bias_in_flight = upd;
+  f.drift_time_origin = kOrigins.at(origin);
   c.params.sim.error_model.misalignment_units = kUnits.at(units);
   c.params.sim.error_model.drift_time_origin = kOrigins.at(origin);
   c.params.filter.paper.restart_at_stage = restart;

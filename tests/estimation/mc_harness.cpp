@@ -110,7 +110,9 @@ McResult run_mc(const McConfig& cfg) {
       in.flight_time_s = s.flight_time_s;
       in.in_flight = s.flight_time_s >= 0.0;
       in.z_dps = s.measured_dps;
+      bool outlier = false;
       if (cfg.outlier_fraction > 0.0 && u01(outlier_rng) < cfg.outlier_fraction) {
+        outlier = true;
         for (int i = 0; i < 3; ++i) in.z_dps[i] = u01(outlier_rng) < 0.5 ? -cfg.outlier_dps : cfg.outlier_dps;
         ++res.outliers_injected;
       }
@@ -118,7 +120,8 @@ McResult run_mc(const McConfig& cfg) {
         lifted = true;
         filter->on_liftoff(pad);
       }
-      (void)filter->step(in);
+      const StepResult sr = filter->step(in);
+      if (outlier && sr == StepResult::kAccepted) ++res.outliers_accepted;
       if (!in.in_flight || s.flight_time_s > prog.end_s) continue;
       const int st = prog.stage_at(s.flight_time_s);
       if (st < 0) continue;
@@ -129,6 +132,11 @@ McResult run_mc(const McConfig& cfg) {
         detected_this_stage = st == 0;  // lift-off is an input, not a detection
       }
       const double since = s.flight_time_s - prog.stages[si].start_s;
+      if (cfg.trace && filter->reopened_last_step()) {
+        const StepDetection d = filter->last_step_detection();
+        std::printf("run %u t_f %.2f reopen: det#%llu axis %d step %.4f change_t_f %.2f\n", run, s.flight_time_s,
+                    static_cast<unsigned long long>(d.count), d.axis, d.step_dps, d.change_t_s - pad);
+      }
       if (filter->reopened_last_step() && p.filter.kind == FilterKind::kFlightAgnostic) {
         if (!detected_this_stage && since < 20.0) {
           delays[si].push_back(since);
@@ -141,7 +149,12 @@ McResult run_mc(const McConfig& cfg) {
       for (int i = 0; i < 3; ++i) whole[si][static_cast<std::size_t>(i)].add(e[i]);
       ++res.samples;
       if (since >= cfg.settle_s) {
-        for (int i = 0; i < 3; ++i) settled[si][static_cast<std::size_t>(i)].add(e[i]);
+        for (int i = 0; i < 3; ++i) {
+          if (cfg.trace && std::abs(e[i]) > settled[si][static_cast<std::size_t>(i)].max())
+            std::printf("run %u stage %d axis %d new settled max %.4f at t_f %.2f\n", run, st + 1, i, std::abs(e[i]),
+                        s.flight_time_s);
+          settled[si][static_cast<std::size_t>(i)].add(e[i]);
+        }
         const Mat3 pc = filter->rate_covariance_dps2();
         const Eigen::LDLT<Mat3> ldlt(pc);
         if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
@@ -208,11 +221,12 @@ std::string format_result(const McConfig& cfg, const McResult& r) {
   }
   std::snprintf(buf, sizeof buf,
                 "NEES mean %.3f (95%% band %.3f..%.3f)  gate-rejected %llu invalid %llu outliers-injected %llu "
-                "false-detections %llu\n",
+                "false-detections %llu outliers-accepted %llu\n",
                 r.nees_mean, r.nees_lo, r.nees_hi, static_cast<unsigned long long>(r.rejected_gate),
                 static_cast<unsigned long long>(r.rejected_invalid),
                 static_cast<unsigned long long>(r.outliers_injected),
-                static_cast<unsigned long long>(r.false_detections));
+                static_cast<unsigned long long>(r.false_detections),
+                static_cast<unsigned long long>(r.outliers_accepted));
   out += buf;
   return out;
 }

@@ -25,6 +25,7 @@ struct McConfig {
   double settle_s = 2.0;         // "settled": excluding this long after each stage start
   double outlier_fraction = 0.0; // samples replaced by +-outlier_dps on every axis
   double outlier_dps = 5.0;
+  bool trace = false;            // print every reopening and each stage's worst settled sample
 };
 
 struct StageStats {
@@ -41,6 +42,7 @@ struct McResult {
   double nees_mean = 0;          // settled in-flight samples, all runs
   double nees_lo = 0, nees_hi = 0;  // 95 % band of the mean over `runs` independent runs
   std::uint64_t samples = 0, outliers_injected = 0, rejected_gate = 0, rejected_invalid = 0;
+  std::uint64_t outliers_accepted = 0;  // injected outliers the filter took
   std::uint64_t false_detections = 0;  // reopenings not attributed to a stage start
   double wall_s = 0;
 };

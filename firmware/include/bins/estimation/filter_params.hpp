@@ -25,9 +25,15 @@ struct PaperFilterParams {
   double initial_variance_dps2 = 0.225e-3;  // p0
   Vec3 initial_rate_dps = Vec3::Zero();     // x(0)
   MeasurementMatrix measurement_matrix = MeasurementMatrix::kIdentity;
-  bool restart_at_stage = false;            // x <- program rate, P <- P0 at each stage start
+  bool restart_at_stage = true;             // x <- program rate, P <- P0 at each stage start
   PaperFilterStart start = PaperFilterStart::kPowerOn;  // when the paper filter begins
 };
+
+// Time origin of the drift term domega/sqrt(t) (the paper is silent; the sim
+// and the flight filters share the setting): power-on; the start of the current
+// program stage (power-on before lift-off); lift-off (power-on before it).
+enum class DriftTimeOrigin : std::uint8_t { kPowerOn = 0, kStageStart = 1, kLiftoff = 2 };
+enum class AngleUnits : std::uint8_t { kRadians = 0, kDegreesAsNumber = 1 };
 
 // Flight filter (rate + bias + drift per axis, program as known input) and its
 // agnostic variant. Meanings and the measured defaults: flight_filter.hpp.
@@ -35,15 +41,18 @@ struct FlightFilterParams {
   double measurement_noise_dps2 = 0.04;     // white noise variance per sample (re)
   double bias_sigma_dps = 0.015;            // prior on turn-on bias (Domega)
   double drift_sigma_deg_per_sqrt_s = 0.07; // prior on domega (4.2 deg/sqrt(h)); 0 = not estimated
-  double drift_time_floor_s = 0.04;         // 1/sqrt(t) uses max(t, floor), t from power-on
+  double drift_time_floor_s = 0.04;         // 1/sqrt(t) uses max(t, floor)
+  DriftTimeOrigin drift_time_origin = DriftTimeOrigin::kLiftoff;  // t of the drift term (as the sim's)
+  bool update_bias_in_flight = false;       // false: b, d are consider states after lift-off
   double bias_process_noise_dps2 = 0.0;     // bias random walk per sample
-  double rate_process_noise_dps2 = 1e-8;    // deviation from program per sample (flight)
-  double stage_step_sigma_dps = 0.0;        // program mode: extra 1-sigma at each program event
-  double liftoff_rate_sigma_dps = 1.0;      // agnostic: rate 1-sigma opened at lift-off
+  double rate_process_noise_dps2 = 0.36e-13; // deviation from program (or from the last step) per sample: paper qe
+  double stage_step_sigma_dps = 0.0;        // program mode: 1-sigma added at each program event, every axis
+  double stage_step_fraction = 0.0;         // program mode: plus this fraction of |nominal step| per axis
+  double liftoff_rate_sigma_dps = 0.0;      // agnostic: rate 1-sigma opened at lift-off (0: the GLR finds the step)
   double gate_chi2 = 30.0;                  // 3-dof chi-square innovation gate
   double scale_factor_sigma = 0.01;         // consider term: scale-factor instability
   double misalignment_sigma_rad = 0.25 * 3.14159265358979323846 / 180.0;  // consider term
-  double step_threshold = 25.0;             // agnostic: per-axis GLR threshold (chi2, 1 dof)
+  double step_threshold = 36.0;             // agnostic: per-axis GLR threshold (chi2, 1 dof)
   double glr_clip_sigma = 4.0;              // agnostic: innovations clipped at this many sigma in the GLR
   double max_abs_rate_dps = 2000.0;         // |z| beyond this is invalid input
   double max_variance_dps2 = 100.0;         // covariance diagonal bound
@@ -65,8 +74,6 @@ struct GyroCalibration {
   Vec3 bias_dps = Vec3::Zero();
 };
 
-enum class DriftTimeOrigin : std::uint8_t { kPowerOn = 0, kStageStart = 1, kLiftoff = 2 };
-enum class AngleUnits : std::uint8_t { kRadians = 0, kDegreesAsNumber = 1 };
 
 // Paper eq. 3-4 and Table 2 (ADIS-16350). Each run draws the constant terms.
 struct SimErrorModelParams {
@@ -75,7 +82,7 @@ struct SimErrorModelParams {
   AngleUnits misalignment_units = AngleUnits::kRadians;  // how 0.25 deg enters H0
   double bias_sigma_dps = 0.015;              // Domega_i, 1-sigma
   double random_drift_deg_per_sqrt_h = 4.2;   // domega_i (term domega/sqrt(t))
-  DriftTimeOrigin drift_time_origin = DriftTimeOrigin::kPowerOn;
+  DriftTimeOrigin drift_time_origin = DriftTimeOrigin::kLiftoff;  // reproduces the paper (tests/estimation/INTERPRETATIONS.md)
   double noise_sigma_dps = 0.2;               // r, white, per sample
   double truth_process_noise_dps2 = 0.36e-13; // q of the truth random walk
   bool truncate_at_3sigma = true;             // paper: "normally distributed within +-3 sigma"

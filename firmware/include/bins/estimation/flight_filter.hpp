@@ -29,11 +29,13 @@
 //     not separable from it, and freezing them stops a rate step leaking into b.
 // Gate: d2 = sum_i nu_i^2 / S_i (3 dof) > gate_chi2 -> sample rejected, counted.
 // Agnostic step detection: per-axis GLR on the innovations (clipped at
-// glr_clip_sigma; gated samples included so a large step cannot hide behind
-// the gate), windows of 5..80 samples; when max_L (sum nu/sqrt S)^2 / L >
+// glr_clip_sigma; gated samples excluded so outlier bursts are no steps),
+// windows of 5..80 samples (8 lengths); when max_L (sum nu/sqrt S)^2 / L >
 // step_threshold, the ML change point over the buffer is found, the rate is
 // corrected by the estimated step (with the filter's own tracking over the
-// window undone) and P_ww re-opened to the step estimate's variance.
+// window undone) and P_ww re-opened to the step estimate's variance. A step
+// too large for the gate gives kGatedRunForStep consecutive rejections in
+// flight: the axes with gate-sized innovations get P_ww += nu^2 (re-opened).
 // Covariance: Joseph form, symmetrised every update, diagonal bounded to
 // [0, max_variance_dps2]; a positive-definiteness check (LDLT info) every 25
 // samples; any fix counted in counters().covariance_repairs.
@@ -55,9 +57,10 @@ inline constexpr int kFlightStates = 3;
 
 class FlightFilter final : public RateFilter {
  public:
-  static constexpr int kGlrWindows = 5;
-  static constexpr std::array<int, kGlrWindows> kGlrWindowLen = {5, 10, 20, 40, 80};
+  static constexpr int kGlrWindows = 8;
+  static constexpr std::array<int, kGlrWindows> kGlrWindowLen = {5, 10, 15, 20, 30, 40, 55, 80};
   static constexpr int kGlrBuffer = 80;
+  static constexpr int kGatedRunForStep = 5;  // agnostic: this many consecutive gated samples = a step
 
   // kind: FilterKind::kFlight (program known) or kFlightAgnostic; anything
   // else is treated as kFlight.
@@ -97,7 +100,8 @@ class FlightFilter final : public RateFilter {
   };
 
   void apply_event(int stage);
-  bool detect_step(Axis& a, int axis, double t_s);
+  bool detect_step(Axis& a, int axis, double t_s, double hd);
+  double drift_regressor(const FilterInput& in) const;
   void glr_push(Axis& a, double nn, double nu, double inc);
   void glr_clear(Axis& a);
   void bound(Axis& a);
@@ -116,6 +120,7 @@ class FlightFilter final : public RateFilter {
   bool reopened_ = false;
   double last_d2_ = 0.0;
   std::uint32_t pd_check_countdown_ = 0;
+  int gated_run_ = 0;  // consecutive gate rejections
   StepDetection detection_{};
   FilterCounters counters_{};
 };
