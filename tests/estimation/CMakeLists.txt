@@ -6,3 +6,13 @@ target_link_libraries(bins_est_mc PUBLIC bins_estimation bins_sim_hal bins_warni
 
 add_executable(bins-est-mc est_mc_main.cpp)
 target_link_libraries(bins-est-mc PRIVATE bins_est_mc bins_cli11)
+
+add_executable(bins_test_estimation test_paper_filter.cpp test_flight_filter.cpp)
+target_link_libraries(bins_test_estimation PRIVATE bins_estimation bins_test_main)
+gtest_discover_tests(bins_test_estimation DISCOVERY_TIMEOUT 30)
+
+if(BINS_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bins_bench_filters bench_filters.cpp)
+  target_link_libraries(bins_bench_filters PRIVATE bins_estimation benchmark::benchmark bins_warnings)
+endif()
