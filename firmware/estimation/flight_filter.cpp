@@ -8,7 +8,7 @@ namespace bins {
 
 namespace {
 using Mat6 = Eigen::Matrix<double, 6, 6>;
-constexpr std::uint32_t kPdCheckEvery = 25;
+constexpr std::uint32_t kPdCheckEvery = 250;  // 10 s at 25 Hz
 
 double clampd(double v, double lim) { return std::min(lim, std::max(-lim, v)); }
 }  // namespace
@@ -203,7 +203,8 @@ bool FlightFilter::detect_step(Axis& a, int axis, double t_s, double hd) {
 }
 
 void FlightFilter::bound(Axis& a) {
-  a.p = 0.5 * (a.p + a.p.transpose());
+  // Every write to P keeps it exactly symmetric (update, re-open); only the
+  // diagonal needs bounding here.
   bool repaired = false;
   for (int j = 0; j < kFlightStates; ++j) {
     double& d = a.p(j, j);
@@ -283,12 +284,25 @@ StepResult FlightFilter::step(const FilterInput& in) {
   for (int i = 0; i < 3; ++i) {
     const auto ii = static_cast<std::size_t>(i);
     Axis& a = ax_[ii];
-    pxw[ii] = a.pxc * wv;
-    u[ii] = a.p * h + pxw[ii];
-    cc[ii] = (a.pcc.array() * wv.array().square()).sum();
-    s[ii] = h.dot(a.p * h) + 2.0 * h.dot(pxw[ii]) + cc[ii] + r;
+    // Scalar loops: 3-vectors do not vectorise well and this is the hot path.
+    double hph = 0.0, hpw = 0.0, hx = 0.0, c = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      double phj = 0.0, pwj = 0.0;
+      for (int m = 0; m < 3; ++m) {
+        phj += a.p(j, m) * h[m];
+        pwj += a.pxc(j, m) * wv[m];
+      }
+      pxw[ii][j] = pwj;
+      u[ii][j] = phj + pwj;
+      hph += h[j] * phj;
+      hpw += h[j] * pwj;
+      hx += h[j] * a.x[j];
+      c += a.pcc[j] * wv[j] * wv[j];
+    }
+    cc[ii] = c;
+    s[ii] = hph + 2.0 * hpw + c + r;
     if (!(s[ii] > 0.0)) s[ii] = r;  // cannot happen for a PSD P; r > 0 keeps the update defined
-    nu[ii] = z[i] - h.dot(a.x);
+    nu[ii] = z[i] - hx;
     d2 += nu[ii] * nu[ii] / s[ii];
   }
   last_d2_ = d2;
@@ -343,12 +357,42 @@ StepResult FlightFilter::step(const FilterInput& in) {
     if (skip[ii]) continue;
     Vec3 k = u[ii] / s[ii];
     if (in_flight_ && !params_.update_bias_in_flight) k[kStateBias] = k[kStateDrift] = 0.0;  // consider states
-    const Mat3 am = Mat3::Identity() - k * h.transpose();
-    const Vec3 aw = am * pxw[ii];
-    // Joseph form with consider terms (valid for any gain k).
-    a.p = am * a.p * am.transpose() - aw * k.transpose() - k * aw.transpose() + (cc[ii] + r) * (k * k.transpose());
-    a.pxc = am * a.pxc - k * (a.pcc.array() * wv.array()).matrix().transpose();
-    a.x += k * nu[ii];
+    // Joseph form with consider terms, valid for any gain k:
+    //   P+ = A P A^T - (A w) k^T - k (A w)^T + (c + R) k k^T,  A = I - k h^T, w = Pxc wv
+    //   Pxc+ = A Pxc - k (h^T Pxc + (Pcc wv)^T)
+    // A P A^T is formed as M (I - h k^T), M = P - k (P h)^T, exploiting the rank-1 A.
+    // States >= nk have zero gain (consider states in flight): their rows of
+    // P, Pxc and x are unchanged, so only rows/columns < nk are formed.
+    const int nk = (in_flight_ && !params_.update_bias_in_flight) ? 1 : kFlightStates;
+    const Vec3& w = pxw[ii];
+    double ph[3], mh[3], aw[3], row[3], m[3][3];
+    const double hw = h[0] * w[0] + h[1] * w[1] + h[2] * w[2];
+    for (int j = 0; j < 3; ++j) {
+      ph[j] = a.p(j, 0) * h[0] + a.p(j, 1) * h[1] + a.p(j, 2) * h[2];
+      aw[j] = w[j] - k[j] * hw;
+      row[j] = a.pxc(0, j) * h[0] + a.pxc(1, j) * h[1] + a.pxc(2, j) * h[2] + a.pcc[j] * wv[j];
+    }
+    for (int j = 0; j < nk; ++j) {
+      for (int q = 0; q < 3; ++q) m[j][q] = a.p(j, q) - k[j] * ph[q];
+      mh[j] = m[j][0] * h[0] + m[j][1] * h[1] + m[j][2] * h[2];
+    }
+    for (int j = nk; j < 3; ++j) {
+      for (int q = 0; q < 3; ++q) m[j][q] = a.p(j, q);
+      mh[j] = ph[j];
+    }
+    const double ckr = cc[ii] + r;
+    for (int j = 0; j < 3; ++j) {
+      for (int q = j; q < 3; ++q) {
+        if (j >= nk && q >= nk) continue;
+        const double v = m[j][q] - mh[j] * k[q] - aw[j] * k[q] - k[j] * aw[q] + ckr * k[j] * k[q];
+        a.p(j, q) = v;
+        a.p(q, j) = v;  // symmetric by construction
+      }
+    }
+    for (int j = 0; j < nk; ++j) {
+      for (int q = 0; q < 3; ++q) a.pxc(j, q) -= k[j] * row[q];
+      a.x[j] += k[j] * nu[ii];
+    }
     if (glr) a.inc[static_cast<std::size_t>((a.head - 1 + kGlrBuffer) % kGlrBuffer)] = k[kStateRate] * nu[ii];
     bound(a);
   }

@@ -36,9 +36,11 @@
 // window undone) and P_ww re-opened to the step estimate's variance. A step
 // too large for the gate gives kGatedRunForStep consecutive rejections in
 // flight: the axes with gate-sized innovations get P_ww += nu^2 (re-opened).
-// Covariance: Joseph form, symmetrised every update, diagonal bounded to
-// [0, max_variance_dps2]; a positive-definiteness check (LDLT info) every 25
-// samples; any fix counted in counters().covariance_repairs.
+// Covariance: Joseph form (computed symmetric by construction), diagonal
+// bounded to [0, max_variance_dps2] every sample; a positive-semi-definiteness
+// check of the joint [state, consider] covariance (6x6 LDLT info) every 250
+// samples, failing -> correlations dropped; any fix counted in
+// counters().covariance_repairs.
 // Costs: no heap, no exceptions, fixed work per sample (detection adds one
 // bounded 80-sample scan).
 #include <array>
