@@ -6,7 +6,8 @@ namespace bins::config {
 
 // Later modules (protocol/CAN, GPIO, visibility) add their section loaders here.
 void load_module_sections(TableReader& root, Params& p) {
-  load_can_section(root, p.can);  // [can]: firmware/protocol/can_config.cpp
+  load_can_section(root, p.can);          // [can]: firmware/protocol/can_config.cpp
+  load_runtime_section(root, p.runtime);  // [runtime]: same file
 }
 
 }  // namespace bins::config

@@ -70,6 +70,11 @@ hal::Status CanGyroInput::pump(bool want_gyro) {
   return last;
 }
 
+bool CanGyroInput::sample_ready() {
+  if (gyro_count_ == 0) (void)pump(true);
+  return gyro_count_ > 0;
+}
+
 hal::Status CanGyroInput::poll(hal::GyroSample& out) {
   const hal::Status st = gyro_count_ > 0 ? hal::Status::kOk : pump(true);
   if (gyro_count_ == 0) return st == hal::Status::kOk ? hal::Status::kEmpty : st;

@@ -33,6 +33,7 @@ void SocketCanIface::close_socket() {
 }
 
 bool SocketCanIface::accepts(std::uint32_t id) const {
+  if (!cfg_.receive_enabled) return false;
   if (cfg_.num_rx_ids == 0) return true;
   for (std::size_t i = 0; i < cfg_.num_rx_ids; ++i) {
     if (cfg_.rx_ids[i] == id) return true;
@@ -70,7 +71,9 @@ hal::Status SocketCanIface::open_socket() {
       f[i].can_id = cfg_.rx_ids[i] & CAN_SFF_MASK;
       f[i].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;  // exact 11-bit data frames
     }
-    if (cfg_.num_rx_ids == 0) {
+    if (!cfg_.receive_enabled) {
+      kernel_filter_ = ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, nullptr, 0) == 0;
+    } else if (cfg_.num_rx_ids == 0) {
       kernel_filter_ = true;  // default kernel filter already accepts everything
     } else {
       kernel_filter_ = ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, f,
@@ -78,7 +81,7 @@ hal::Status SocketCanIface::open_socket() {
     }
   }
   err_filter_ = false;
-  if (cfg_.error_frames) {
+  if (cfg_.error_frames && cfg_.receive_enabled) {
     const can_err_mask_t m = CAN_ERR_MASK;
     err_filter_ = ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &m, sizeof m) == 0;
   }

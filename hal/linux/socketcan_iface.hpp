@@ -39,6 +39,7 @@ struct SocketCanConfig {
   const char* interface = "vcan0";          // copied at construction (<= 15 chars)
   std::array<std::uint32_t, kMaxIds> rx_ids{};  // 11-bit ids to receive
   std::size_t num_rx_ids = 0;                // 0: receive every id
+  bool receive_enabled = true;               // false: transmit-only (empty kernel filter)
   bool error_frames = true;                  // subscribe to error frames
   std::int64_t retry_interval_ns = 200'000'000;  // reopen / up-check period
   int rcvbuf_bytes = 0;                      // >0: SO_RCVBUF

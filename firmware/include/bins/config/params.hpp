@@ -44,6 +44,7 @@ struct Params {
   ExecutiveParams executive{};
   SimParams sim{};
   protocol::CanParams can{};            // [can] (protocol/can_params.hpp)
+  protocol::RuntimeParams runtime{};    // [runtime] (protocol/can_params.hpp)
 };
 
 }  // namespace bins

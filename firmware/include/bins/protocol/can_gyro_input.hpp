@@ -39,6 +39,9 @@ class CanGyroInput final : public hal::GyroInput {
   hal::Status poll(hal::GyroSample& out) override;
   const hal::GyroInputCounters& counters() const override { return gyro_counters_; }
   hal::CommandInput& commands() { return commands_; }
+  // True when a sample is waiting (reads the bus into the ring, bounded like
+  // poll(), without handing the sample out). For the phase lock's capture wait.
+  bool sample_ready();
   const hal::CommandInputCounters& command_counters() const { return cmd_counters_; }
 
  private:

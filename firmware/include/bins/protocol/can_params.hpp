@@ -39,6 +39,26 @@ struct CanParams {
   double reopen_interval_s = 0.2;
 };
 
+// [runtime] section: how bins-fw runs on Linux.
+//   [runtime]
+//   rt_priority = 0            # 1..99: SCHED_FIFO priority; 0: normal scheduling
+//   lock_memory = false        # mlockall(MCL_CURRENT | MCL_FUTURE)
+//   phase_lock = true          # lock the tick phase to the arriving samples
+//   phase_margin_s = 0.0005    # deadline = predicted arrival + margin
+//   sample_wait_s = 0.008      # after the deadline, wait up to this for the sample
+//   phase_gain = 0.3           # fraction of the phase error corrected per sample
+//   stats_interval_s = 0.0     # >0: a counters line on stderr every interval
+// Failing to get SCHED_FIFO or mlockall is a warning, not an error.
+struct RuntimeParams {
+  std::uint32_t rt_priority = 0;
+  bool lock_memory = false;
+  bool phase_lock = true;
+  double phase_margin_s = 0.0005;
+  double sample_wait_s = 0.008;
+  double phase_gain = 0.3;
+  double stats_interval_s = 0.0;
+};
+
 // Sets the interface name; false (unchanged) if empty or longer than kIfNameMax.
 bool set_interface(CanParams& p, const char* name);
 
@@ -48,4 +68,6 @@ namespace bins::config {
 // Reads the optional [can] table of `root` into `p` (range-checked; the first
 // error is recorded in the reader's ErrorSink). Link bins_protocol_config.
 void load_can_section(TableReader& root, protocol::CanParams& p);
+// Reads the optional [runtime] table (same conventions).
+void load_runtime_section(TableReader& root, protocol::RuntimeParams& p);
 }  // namespace bins::config

@@ -1,0 +1,237 @@
+// bins-gyro-sim: the simulated rate gyro on a real CAN interface. Sends one
+// GyroSample frame per period on absolute deadlines (CLOCK_MONOTONIC), from
+// the sim HAL's truth and error model (paper eq. 3-4, Table 2), sends the
+// lift-off command at the end of the pad phase, and can inject faults.
+//
+//   --faults SPEC: comma-separated list of
+//     crc:P  dlc:P  gap:P  dup:P  nan:P  sat:P    per-sample probability P
+//     silence:T+L                                no frames for L s from T s
+//     flood:T+L[@FPS]                            unknown-id (0x555) frames at
+//                                                FPS (default 8000 = 1 Mbit/s
+//                                                bus capacity) for L s from T s
+//   (T = time since the first sample, s.) Faults are drawn from their own
+//   random stream seeded by --seed, so a run is reproducible.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <random>
+#include <string>
+
+#include "bins/config/config_loader.hpp"
+#include "bins/protocol/codec.hpp"
+#include "bins/sim/gyro_model.hpp"
+#include "posix_clock.hpp"
+#include "socketcan_iface.hpp"
+
+using namespace bins;
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+struct Faults {
+  double crc = 0, dlc = 0, gap = 0, dup = 0, nan = 0, sat = 0;
+  double silence_t = -1, silence_len = 0;
+  double flood_t = -1, flood_len = 0, flood_fps = 8000;
+};
+
+bool parse_window(const std::string& v, double& t, double& len, double* fps) {
+  std::string s = v;
+  if (fps != nullptr) {
+    const auto at = s.find('@');
+    if (at != std::string::npos) {
+      *fps = std::atof(s.substr(at + 1).c_str());
+      s = s.substr(0, at);
+      if (!(*fps > 0 && *fps <= 100000)) return false;
+    }
+  }
+  const auto plus = s.find('+');
+  if (plus == std::string::npos) return false;
+  char* e1 = nullptr;
+  char* e2 = nullptr;
+  const std::string a = s.substr(0, plus), b = s.substr(plus + 1);
+  t = std::strtod(a.c_str(), &e1);
+  len = std::strtod(b.c_str(), &e2);
+  return *e1 == '\0' && *e2 == '\0' && t >= 0 && len > 0;
+}
+
+std::string parse_faults(const std::string& spec, Faults& f) {
+  std::size_t pos = 0;
+  while (pos < spec.size()) {
+    std::size_t end = spec.find(',', pos);
+    if (end == std::string::npos) end = spec.size();
+    const std::string item = spec.substr(pos, end - pos);
+    pos = end + 1;
+    const auto colon = item.find(':');
+    if (colon == std::string::npos) return "fault '" + item + "': expected KIND:VALUE";
+    const std::string k = item.substr(0, colon), v = item.substr(colon + 1);
+    double* prob = k == "crc" ? &f.crc : k == "dlc" ? &f.dlc : k == "gap" ? &f.gap
+                 : k == "dup" ? &f.dup : k == "nan" ? &f.nan : k == "sat" ? &f.sat : nullptr;
+    if (prob != nullptr) {
+      char* e = nullptr;
+      *prob = std::strtod(v.c_str(), &e);
+      if (*e != '\0' || !(*prob >= 0 && *prob <= 1)) return "fault '" + item + "': probability must be in [0, 1]";
+    } else if (k == "silence") {
+      if (!parse_window(v, f.silence_t, f.silence_len, nullptr)) return "fault '" + item + "': expected silence:T+L";
+    } else if (k == "flood") {
+      if (!parse_window(v, f.flood_t, f.flood_len, &f.flood_fps)) return "fault '" + item + "': expected flood:T+L[@FPS]";
+    } else {
+      return "fault '" + item + "': unknown kind (crc dlc gap dup nan sat silence flood)";
+    }
+  }
+  return "";
+}
+
+struct Stats {
+  unsigned long sent = 0, crc = 0, dlc = 0, gap = 0, dup = 0, nan = 0, sat = 0, silent = 0;
+  unsigned long flood = 0, tx_full = 0, tx_down = 0, commands = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bins-gyro-sim: simulated rate gyro (paper error model) on a CAN interface"};
+  std::string iface = "vcan0", profile = "paper2012", truth_out, faults_spec, config_path;
+  std::uint64_t seed = 1;
+  double pad_s = NAN, duration_s = NAN;
+  bool no_liftoff_command = false;
+  app.add_option("--iface", iface, "CAN interface")->capture_default_str();
+  app.add_option("--profile", profile, "truth profile")->check(CLI::IsMember({"paper2012"}))->capture_default_str();
+  app.add_option("--seed", seed, "seed of the error model and the faults")->capture_default_str();
+  app.add_option("--pad-s", pad_s, "seconds on the pad before lift-off (default: sim.pad_s, 60)");
+  app.add_option("--duration-s", duration_s, "seconds in all (default: pad + program end)");
+  app.add_option("--truth-out", truth_out, "truth CSV: unix_time_s,flight_time_s,wx_dps,wy_dps,wz_dps");
+  app.add_option("--faults", faults_spec, "faults, e.g. crc:0.01,dlc:0.01,gap:0.01,dup:0.01,nan:0.01,sat:0.01,silence:20+1,flood:30+5@8000");
+  app.add_option("--config", config_path, "TOML config ([sim], [program], [can] ids)")->check(CLI::ExistingFile);
+  app.add_flag("--no-liftoff-command", no_liftoff_command, "do not send the lift-off command frame");
+  CLI11_PARSE(app, argc, argv);
+
+  Params params;
+  if (!config_path.empty()) {
+    const ConfigResult r = load_config_file(config_path, params);
+    if (!r.ok) {
+      std::cerr << "bins-gyro-sim: " << r.error << "\n";
+      return 2;
+    }
+  }
+  if (!std::isnan(pad_s)) {
+    if (!(pad_s >= 0 && pad_s <= 86400)) { std::cerr << "bins-gyro-sim: --pad-s must be in [0, 86400]\n"; return 2; }
+    params.sim.pad_s = pad_s;
+  }
+  Faults faults;
+  if (const std::string e = parse_faults(faults_spec, faults); !e.empty()) {
+    std::cerr << "bins-gyro-sim: --faults: " << e << "\n";
+    return 2;
+  }
+  const double total_s = !std::isnan(duration_s) ? duration_s : params.sim.pad_s + params.program.end_s;
+  if (!(total_s > 0)) { std::cerr << "bins-gyro-sim: --duration-s must be > 0\n"; return 2; }
+  const double period_s = params.executive.period_s;
+  const auto period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
+
+  std::FILE* truth = nullptr;
+  if (!truth_out.empty()) {
+    truth = std::fopen(truth_out.c_str(), "w");
+    if (truth == nullptr) { std::perror(("bins-gyro-sim: " + truth_out).c_str()); return 2; }
+    std::fprintf(truth, "unix_time_s,flight_time_s,wx_dps,wy_dps,wz_dps\n");
+  }
+
+  hal_linux::PosixClock clock;
+  hal_linux::SocketCanConfig cc;
+  cc.interface = iface.c_str();
+  cc.receive_enabled = false;
+  hal_linux::SocketCanIface can(clock, cc);
+  const hal::Status ost = can.open();
+  if (ost != hal::Status::kOk) {
+    std::cerr << "bins-gyro-sim: cannot open " << iface << ": " << hal::to_string(ost) << " ("
+              << std::strerror(can.counters().last_errno) << ")\n";
+    return 1;
+  }
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+
+  sim::GyroModel model(params.sim, params.program);
+  model.start_run(seed, 0);
+  std::mt19937_64 frng(seed ^ 0x9E3779B97F4A7C15ull);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  Stats st;
+  auto send = [&](const hal::CanFrame& f) {
+    const hal::Status s = can.send(f);
+    if (s == hal::Status::kTxFull) ++st.tx_full;
+    else if (s == hal::Status::kDown || s == hal::Status::kNoDevice) ++st.tx_down;
+    return s == hal::Status::kOk;
+  };
+
+  const std::uint64_t n = static_cast<std::uint64_t>(std::floor(total_s / period_s + 1e-9));
+  const hal::MonoNs t0 = clock.now() + period_ns;
+  bool liftoff_sent = no_liftoff_command;
+  std::uint8_t seq = 0;
+  for (std::uint64_t k = 1; k <= n && g_stop == 0; ++k) {
+    const hal::MonoNs deadline = t0 + static_cast<std::int64_t>(k - 1) * period_ns;
+    clock.sleep_until(deadline);
+    const double t_s = static_cast<double>(k) * period_s;  // power-on time of this sample
+    const double rel_s = static_cast<double>(k - 1) * period_s;  // since the first sample
+    const sim::GyroTruthSample ts = model.sample(t_s);
+    if (!liftoff_sent && ts.flight_time_s >= 0.0) {
+      hal::CanFrame c;
+      c.id = params.can.command_id;
+      c.dlc = static_cast<std::uint8_t>(protocol::encode_command(hal::Command::kLiftoff, c.data.data(), 8));
+      if (send(c)) ++st.commands;
+      liftoff_sent = true;
+    }
+    const bool silent = faults.silence_t >= 0 && rel_s >= faults.silence_t && rel_s < faults.silence_t + faults.silence_len;
+    protocol::GyroPayload g;
+    for (int a = 0; a < 3; ++a) g.rate_dps[static_cast<std::size_t>(a)] = ts.measured_dps[a];
+    g.seq = seq++;
+    if (silent) {
+      ++st.silent;
+    } else if (faults.gap > 0 && u01(frng) < faults.gap) {
+      ++st.gap;  // lost sample: the sequence number is used up, nothing sent
+    } else {
+      if (faults.nan > 0 && u01(frng) < faults.nan) { g.rate_dps[0] = NAN; ++st.nan; }
+      if (faults.sat > 0 && u01(frng) < faults.sat) { g.rate_dps = {1e6, 1e6, 1e6}; ++st.sat; }
+      hal::CanFrame f;
+      f.id = params.can.gyro_id;
+      f.dlc = static_cast<std::uint8_t>(protocol::encode_gyro(g, f.data.data(), 8));
+      if (faults.crc > 0 && u01(frng) < faults.crc) { f.data[7] ^= 0x5A; ++st.crc; }
+      if (faults.dlc > 0 && u01(frng) < faults.dlc) { f.dlc = 7; ++st.dlc; }
+      const bool dup = faults.dup > 0 && u01(frng) < faults.dup;
+      if (send(f)) ++st.sent;
+      if (dup && send(f)) ++st.dup;
+      if (truth != nullptr) {
+        std::fprintf(truth, "%.6f,%.6f,%.9g,%.9g,%.9g\n", static_cast<double>(clock.utc_now()) / 1e9,
+                     ts.flight_time_s, ts.truth_dps[0], ts.truth_dps[1], ts.truth_dps[2]);
+      }
+    }
+    if (faults.flood_t >= 0 && rel_s >= faults.flood_t && rel_s < faults.flood_t + faults.flood_len) {
+      // Spread this period's share of the flood over 8 sub-slots up to the next sample.
+      const int slots = 8;
+      const long per_slot = std::lround(faults.flood_fps * period_s / slots);
+      hal::CanFrame x;
+      x.id = 0x555;
+      x.dlc = 8;
+      for (int s = 0; s < slots && g_stop == 0; ++s) {
+        clock.sleep_until(deadline + s * (period_ns / slots) + period_ns / (2 * slots));
+        for (long i = 0; i < per_slot; ++i) {
+          x.data[0] = static_cast<std::uint8_t>(i);
+          if (send(x)) ++st.flood;
+        }
+      }
+    }
+  }
+  if (truth != nullptr && std::fclose(truth) != 0) {
+    std::perror("bins-gyro-sim: truth CSV");
+    return 1;
+  }
+  std::fprintf(stderr,
+               "bins-gyro-sim: final sent=%lu commands=%lu crc=%lu dlc=%lu gap=%lu dup=%lu nan=%lu sat=%lu "
+               "silent=%lu flood=%lu tx_full=%lu tx_down=%lu reopens=%llu\n",
+               st.sent, st.commands, st.crc, st.dlc, st.gap, st.dup, st.nan, st.sat, st.silent, st.flood,
+               st.tx_full, st.tx_down, static_cast<unsigned long long>(can.counters().reopens));
+  return 0;
+}
