@@ -1,6 +1,11 @@
 #include "bins/protocol/candump_log.hpp"
 
+#include <cstdio>
 #include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "bins/protocol/can_gyro_input.hpp"
 
 namespace bins::protocol {
 
@@ -88,23 +93,22 @@ CandumpLine parse_candump_line(std::string_view line, CandumpRecord& out) {
   return CandumpLine::kFrame;
 }
 
-CandumpLoad load_candump_file(const std::string& path, std::vector<CandumpRecord>& out) {
+CandumpLoad parse_candump_text(const char* data, std::size_t size, const std::string& source,
+                               std::vector<CandumpRecord>& out) {
   CandumpLoad res;
-  std::ifstream in(path);
-  if (!in) {
-    res.error = path + ": cannot open candump log";
-    return res;
-  }
   std::vector<CandumpRecord> recs;
-  std::string line;
-  std::size_t lineno = 0;
-  while (std::getline(in, line)) {
+  std::size_t lineno = 0, pos = 0;
+  while (pos < size) {
+    std::size_t end = pos;
+    while (end < size && data[end] != '\n') ++end;
+    const std::string_view line(data + pos, end - pos);
+    pos = end + 1;
     ++lineno;
     CandumpRecord r;
     switch (parse_candump_line(line, r)) {
       case CandumpLine::kFrame:
         if (!recs.empty() && r.t_ns < recs.back().t_ns) {
-          res.error = path + ":" + std::to_string(lineno) + ": timestamp goes backwards";
+          res.error = source + ":" + std::to_string(lineno) + ": timestamp goes backwards";
           return res;
         }
         recs.push_back(r);
@@ -112,12 +116,72 @@ CandumpLoad load_candump_file(const std::string& path, std::vector<CandumpRecord
       case CandumpLine::kBlank: break;
       case CandumpLine::kUnsupported: ++res.unsupported; break;
       case CandumpLine::kBad:
-        res.error = path + ":" + std::to_string(lineno) + ": not a candump -l line: '" +
-                    line.substr(0, 80) + "'";
+        res.error = source + ":" + std::to_string(lineno) + ": not a candump -l line: '" +
+                    std::string(line.substr(0, 80)) + "'";
         return res;
     }
   }
   out = std::move(recs);
+  res.ok = true;
+  return res;
+}
+
+CandumpLoad load_candump_file(const std::string& path, std::vector<CandumpRecord>& out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    CandumpLoad res;
+    res.error = path + ": cannot open candump log";
+    return res;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  return parse_candump_text(text.data(), text.size(), path, out);
+}
+
+namespace {
+// Every logged frame is due at once: the whole log is decoded in one pass.
+class EndOfTimeClock final : public hal::Clock {
+ public:
+  hal::MonoNs now() override { return std::numeric_limits<hal::MonoNs>::max(); }
+  hal::UtcNs utc_now() override { return std::numeric_limits<hal::UtcNs>::max(); }
+  hal::Status sleep_until(hal::MonoNs) override { return hal::Status::kOk; }
+  const hal::ClockCounters& counters() const override { return c_; }
+
+ private:
+  hal::ClockCounters c_{};
+};
+}  // namespace
+
+CandumpGyro gyro_from_candump(const char* data, std::size_t size, const std::string& source,
+                              const CanParams& params) {
+  CandumpGyro res;
+  std::vector<CandumpRecord> recs;
+  const CandumpLoad ld = parse_candump_text(data, size, source, recs);
+  if (!ld.ok) {
+    res.error = ld.error;
+    return res;
+  }
+  EndOfTimeClock clock;
+  CandumpCanIface bus(clock, recs.data(), recs.size());
+  CanGyroInput in(bus, params);
+  hal::GyroSample s;
+  hal::CommandEvent c;
+  while (!bus.done() || in.sample_ready()) {
+    while (in.poll(s) == hal::Status::kOk) res.samples.push_back(s);
+    while (in.commands().poll(c) == hal::Status::kOk) {
+      if (c.command == hal::Command::kLiftoff && res.liftoff_ns < 0) res.liftoff_ns = c.t_ns;
+    }
+  }
+  res.counters = in.counters();
+  if (res.samples.empty()) {
+    res.error = source + ": no valid gyro frames (id 0x" + [&] {
+      char b[16];
+      std::snprintf(b, sizeof b, "%X", params.gyro_id);
+      return std::string(b);
+    }() + ") in the log";
+    return res;
+  }
   res.ok = true;
   return res;
 }

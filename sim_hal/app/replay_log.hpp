@@ -6,6 +6,7 @@
 
 #include "bins/config/params.hpp"
 #include "bins/hal/gyro_input.hpp"
+#include "bins/protocol/candump_log.hpp"
 #include "bins/sim/replay_csv.hpp"
 
 namespace bins::sim {
@@ -18,11 +19,14 @@ struct ReplayInput {
 
 inline ReplayInput read_replay_input(const std::string& text, const std::string& format,
                                      const Params& params) {
-  (void)params;
   ReplayInput r;
   const bool looks_candump = !text.empty() && text[0] == '(';
   if (format == "candump" || (format == "auto" && looks_candump)) {
-    r.error = "candump logs are not supported by this build";
+    // Same codec and CanGyroInput as the live firmware (ids from [can]).
+    protocol::CandumpGyro g = protocol::gyro_from_candump(text.data(), text.size(), "candump", params.can);
+    r.ok = g.ok;
+    r.error = g.error;
+    r.samples = std::move(g.samples);
     return r;
   }
   CsvReadResult c = read_gyro_csv(text.data(), text.size());

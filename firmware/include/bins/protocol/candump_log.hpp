@@ -17,6 +17,8 @@
 
 #include "bins/hal/can_iface.hpp"
 #include "bins/hal/clock.hpp"
+#include "bins/hal/gyro_input.hpp"
+#include "bins/protocol/can_params.hpp"
 
 namespace bins::protocol {
 
@@ -37,6 +39,22 @@ struct CandumpLoad {
 };
 // Reads every line; a malformed line or non-monotonic timestamp fails the load.
 CandumpLoad load_candump_file(const std::string& path, std::vector<CandumpRecord>& out);
+// Same, from a buffer already in memory; `source` names it in messages.
+CandumpLoad parse_candump_text(const char* data, std::size_t size, const std::string& source,
+                               std::vector<CandumpRecord>& out);
+
+// Gyro samples of a candump log for bins-replay, decoded by the same
+// CanGyroInput as the live firmware (ids from `params`, same CRC/DLC checks
+// and sequence widening). Sample times are the log's (Unix ns).
+struct CandumpGyro {
+  bool ok = false;
+  std::string error;
+  std::vector<hal::GyroSample> samples;
+  std::int64_t liftoff_ns = -1;       // first valid lift-off command in the log, or -1
+  hal::GyroInputCounters counters{};  // rejected frames (bad CRC/DLC, other ids, ...)
+};
+CandumpGyro gyro_from_candump(const char* data, std::size_t size, const std::string& source,
+                              const CanParams& params);
 
 // Plays records as a hal::CanIface: each frame is returned once clock.now()
 // reaches its timestamp + offset_ns (frame.t_ns is shifted by the same offset).
