@@ -20,6 +20,15 @@
 #include <random>
 #include <string>
 
+#include <linux/can.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <vector>
+
 #include "bins/config/config_loader.hpp"
 #include "bins/protocol/codec.hpp"
 #include "bins/sim/gyro_model.hpp"
@@ -155,6 +164,42 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGINT, &sa, nullptr);
 
+  // Flood frames go out in batches through sendmmsg on a second raw socket:
+  // one system call per batch, so the generator itself (inside UML, where a
+  // system call costs ~0.2 ms) neither starves nor delays the sensor frames.
+  int flood_fd = -1;
+  std::vector<can_frame> flood_frames;
+  std::vector<iovec> flood_iov;
+  std::vector<mmsghdr> flood_msgs;
+  if (faults.flood_t >= 0) {
+    flood_fd = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
+    ifreq ifr{};
+    std::snprintf(ifr.ifr_name, IFNAMSIZ, "%s", iface.c_str());
+    sockaddr_can addr{};
+    addr.can_family = AF_CAN;
+    if (flood_fd < 0 || ::ioctl(flood_fd, SIOCGIFINDEX, &ifr) < 0 ||
+        (addr.can_ifindex = ifr.ifr_ifindex,
+         ::bind(flood_fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) < 0)) {
+      std::perror("bins-gyro-sim: flood socket");
+      return 1;
+    }
+    ::setsockopt(flood_fd, SOL_CAN_RAW, CAN_RAW_FILTER, nullptr, 0);
+    const std::size_t per_slot = static_cast<std::size_t>(std::lround(faults.flood_fps * period_s / 8));
+    flood_frames.resize(per_slot > 0 ? per_slot : 1);
+    flood_iov.resize(flood_frames.size());
+    flood_msgs.resize(flood_frames.size());
+    for (std::size_t i = 0; i < flood_frames.size(); ++i) {
+      flood_frames[i] = can_frame{};
+      flood_frames[i].can_id = 0x555;
+      flood_frames[i].can_dlc = 8;
+      flood_frames[i].data[0] = static_cast<std::uint8_t>(i);
+      flood_iov[i] = iovec{&flood_frames[i], sizeof(can_frame)};
+      flood_msgs[i] = mmsghdr{};
+      flood_msgs[i].msg_hdr.msg_iov = &flood_iov[i];
+      flood_msgs[i].msg_hdr.msg_iovlen = 1;
+    }
+  }
+
   sim::GyroModel model(params.sim, params.program);
   model.start_run(seed, 0);
   std::mt19937_64 frng(seed ^ 0x9E3779B97F4A7C15ull);
@@ -211,19 +256,23 @@ int main(int argc, char** argv) {
     if (faults.flood_t >= 0 && rel_s >= faults.flood_t && rel_s < faults.flood_t + faults.flood_len) {
       // Spread this period's share of the flood over 8 sub-slots up to the next sample.
       const int slots = 8;
-      const long per_slot = std::lround(faults.flood_fps * period_s / slots);
-      hal::CanFrame x;
-      x.id = 0x555;
-      x.dlc = 8;
-      for (int s = 0; s < slots && g_stop == 0; ++s) {
-        clock.sleep_until(deadline + s * (period_ns / slots) + period_ns / (2 * slots));
-        for (long i = 0; i < per_slot; ++i) {
-          x.data[0] = static_cast<std::uint8_t>(i);
-          if (send(x)) ++st.flood;
+      for (int sl = 0; sl < slots && g_stop == 0; ++sl) {
+        clock.sleep_until(deadline + sl * (period_ns / slots) + period_ns / (2 * slots));
+        std::size_t done = 0;
+        while (done < flood_msgs.size()) {
+          const int r = ::sendmmsg(flood_fd, flood_msgs.data() + done,
+                                   static_cast<unsigned>(flood_msgs.size() - done), MSG_DONTWAIT);
+          if (r <= 0) {
+            st.tx_full += flood_msgs.size() - done;  // queue full: the rest of this batch is dropped
+            break;
+          }
+          done += static_cast<std::size_t>(r);
+          st.flood += static_cast<unsigned long>(r);
         }
       }
     }
   }
+  if (flood_fd >= 0) ::close(flood_fd);
   if (truth != nullptr && std::fclose(truth) != 0) {
     std::perror("bins-gyro-sim: truth CSV");
     return 1;

@@ -13,3 +13,12 @@ target_link_libraries(socketcan_tests PRIVATE bins_test_main bins_hal_linux_can)
 add_test(NAME vcan.socketcan_backend
   COMMAND env UML_TIMEOUT=120 bash ${BINS_UML_RUN} $<TARGET_FILE:socketcan_tests> --gtest_brief=1)
 set_tests_properties(vcan.socketcan_backend PROPERTIES LABELS "vcan" TIMEOUT 200)
+
+# End-to-end on vcan0: bins-fw + bins-gyro-sim inside UML, recorded with
+# candump -l, analysed independently through the DBC (analyze_run.py).
+foreach(scenario nominal faults flood updown)
+  add_test(NAME vcan.e2e_${scenario}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e_vcan.sh ${scenario} $<TARGET_FILE_DIR:bins-fw>
+            ${CMAKE_CURRENT_BINARY_DIR}/e2e ${PROJECT_SOURCE_DIR} $<TARGET_FILE:bins-replay>)
+  set_tests_properties(vcan.e2e_${scenario} PROPERTIES LABELS "vcan" TIMEOUT 240 RUN_SERIAL TRUE)
+endforeach()

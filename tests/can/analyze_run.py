@@ -1,0 +1,298 @@
+#!/usr/bin/python3
+"""Independent check of an end-to-end vcan run: decodes the candump log with
+its own DBC parser (firmware/protocol/bins.dbc), not the firmware's codec, and
+checks cadence, latency, accuracy against the truth CSV, fault reactions and
+the candump replay through bins-replay.
+
+  analyze_run.py SCENARIO OUT_DIR --dbc bins.dbc [--replay replay.csv]
+  analyze_run.py liftoff OUT_DIR --dbc bins.dbc      (prints the lift-off command time)
+Exit 0 when every check passes; each check prints one line."""
+import argparse, bisect, csv, math, re, statistics, sys
+
+def parse_dbc(path):
+    msgs, cur = {}, None
+    bo = re.compile(r'^BO_\s+(\d+)\s+(\w+)\s*:\s*(\d+)')
+    sg = re.compile(r'^\s+SG_\s+(\w+)\s*:\s*(\d+)\|(\d+)@([01])([+-])\s*\(([^,]+),([^)]+)\)\s*\[([^|]+)\|([^\]]+)\]')
+    for line in open(path):
+        m = bo.match(line)
+        if m:
+            cur = {'id': int(m[1]), 'name': m[2], 'dlc': int(m[3]), 'signals': {}}
+            msgs[m[2]] = cur
+            continue
+        m = sg.match(line)
+        if m and cur is not None:
+            assert m[4] == '1', 'only Intel byte order expected'
+            cur['signals'][m[1]] = dict(start=int(m[2]), length=int(m[3]), signed=m[5] == '-',
+                                        factor=float(m[6]), offset=float(m[7]))
+    return msgs
+
+def decode(msg, data):
+    word = int.from_bytes(bytes(data) + bytes(8 - len(data)), 'little')
+    out = {}
+    for name, s in msg['signals'].items():
+        raw = (word >> s['start']) & ((1 << s['length']) - 1)
+        if s['signed'] and raw >> (s['length'] - 1):
+            raw -= 1 << s['length']
+        out[name] = raw * s['factor'] + s['offset']
+        out[name + '@raw'] = raw
+    return out
+
+def crc8(data_id, data):
+    crc = 0xFF
+    for b in [data_id] + list(data):
+        crc ^= b
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+    return crc ^ 0xFF
+
+def read_log(path):
+    frames = []
+    for line in open(path):
+        m = re.match(r'^\((\d+\.\d+)\)\s+(\S+)\s+([0-9A-Fa-f]+)#([0-9A-Fa-f]*)\s*$', line)
+        if not m:
+            continue
+        frames.append((float(m[1]), m[2], int(m[3], 16), bytes.fromhex(m[4]), len(m[3]) == 8))
+    return frames
+
+def pct(v, p):
+    v = sorted(v)
+    return v[min(len(v) - 1, int(round(p * (len(v) - 1))))]
+
+class Checks:
+    def __init__(self): self.failed = 0
+    def check(self, ok, what):
+        print(('PASS ' if ok else 'FAIL ') + what)
+        if not ok: self.failed += 1
+
+def final_counters(path, prefix):
+    for line in open(path):
+        if line.startswith(prefix + ' final'):
+            return {k: v.rstrip(')') for k, v in re.findall(r'(\w+)=([^\s]+)', line)}
+    return None
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('scenario')
+    ap.add_argument('out')
+    ap.add_argument('--dbc', required=True)
+    ap.add_argument('--replay')
+    a = ap.parse_args()
+    dbc = parse_dbc(a.dbc)
+    ids = {m['id']: m for m in dbc.values()}
+    G, R, SG, ST, CN, CMD = (dbc[n]['id'] for n in ('GyroSample', 'BinsRate', 'BinsSigma', 'BinsStatus', 'BinsCounters', 'BinsCommand'))
+    frames = [f for f in read_log(a.out + '/run.log') if not f[4]]
+    if a.scenario == 'liftoff':
+        for t, _, cid, data, _ in frames:
+            if cid == CMD and len(data) == 4 and data[0] == 1 and data[3] == crc8(4, data[:3]):
+                print('%.6f' % t); return 0
+        print('no lift-off command in the log', file=sys.stderr); return 1
+    c = Checks()
+    fw = final_counters(a.out + '/fw.err', 'bins-fw:')
+    sim = final_counters(a.out + '/sim.err', 'bins-gyro-sim:')
+    c.check(open(a.out + '/fw.rc').read().strip() == '0', 'bins-fw exited 0 on SIGTERM')
+    c.check(fw is not None, 'bins-fw printed a final counters line')
+    c.check(sim is not None and open(a.out + '/sim.rc').read().strip() == '0', 'bins-gyro-sim ran to the end')
+    if fw is None or sim is None: return 1
+
+    # Group the firmware's per-tick output: BinsRate, BinsSigma, BinsStatus, BinsCounters.
+    ticks, cur = [], None
+    gyro = []  # (t, data)
+    for t, _, cid, data, _ in frames:
+        if cid == G:
+            gyro.append((t, data))
+        elif cid == R:
+            cur = {'t': t, 'rate': decode(ids[R], data)}
+            ticks.append(cur)
+        elif cid in (SG, ST, CN) and cur is not None:
+            cur[{SG: 'sigma', ST: 'status', CN: 'counters'}[cid]] = decode(ids[cid], data)
+            if cid in (SG, ST):
+                ok = data[7] == crc8(2 if cid == SG else 3, data[:7])
+                cur.setdefault('crc_ok', True)
+                cur['crc_ok'] &= ok
+    complete = [k for k in ticks if 'sigma' in k and 'status' in k and 'counters' in k]
+    c.check(len(complete) > 0 and len(complete) >= len(ticks) - 1, '%d estimate ticks, %d complete (4 frames)' % (len(ticks), len(complete)))
+    c.check(all(k.get('crc_ok') for k in complete), 'every BinsSigma/BinsStatus CRC valid')
+    c.check(all(k['rate']['RateCounter'] == k['sigma']['SigmaCounter'] == k['status']['StatusCounter'] for k in complete),
+            'RateCounter = SigmaCounter = StatusCounter within every tick')
+    gyro_t = [t for t, _ in gyro]
+
+    def sample_before(t):  # newest gyro frame at or before t
+        i = bisect.bisect_right(gyro_t, t) - 1
+        return i
+
+    def valid_gyro(data):
+        if len(data) != 8 or data[7] != crc8(1, data[:7]): return False
+        d = decode(ids[G], data)
+        return all(d[ax + '@raw'] != -32768 and abs(d[ax]) <= 300 for ax in ('GyroX_dps', 'GyroY_dps', 'GyroZ_dps'))
+
+    # Cadence: estimate ticks while the sensor runs.
+    if gyro:
+        run = [k for k in complete if gyro_t[0] + 0.5 <= k['t'] <= gyro_t[-1]]
+        iv = [b['t'] - a['t'] for a, b in zip(run, run[1:])]
+        if iv:
+            med = statistics.median(iv)
+            rate = (len(run) - 1) / (run[-1]['t'] - run[0]['t'])
+            print('INFO cadence: %d ticks, mean rate %.3f Hz, interval median %.3f ms, min %.3f, max %.3f' %
+                  (len(run), rate, med * 1e3, min(iv) * 1e3, max(iv) * 1e3))
+            if a.scenario != 'updown':
+                c.check(abs(rate - 25.0) < 0.25 and abs(med - 0.04) < 0.002, 'estimate cadence 25 Hz')
+
+    # Latency: valid gyro frame -> the next BinsRate frame with EstimateValid.
+    lat = []
+    ci = 0
+    for t, data in gyro:
+        if not valid_gyro(data): continue
+        while ci < len(complete) and complete[ci]['t'] < t: ci += 1
+        if ci < len(complete) and complete[ci]['sigma']['EstimateValid'] == 1 and complete[ci]['t'] - t < 0.04:
+            lat.append(complete[ci]['t'] - t)
+    if lat:
+        print('INFO latency gyro->estimate (ms, n=%d): min %.3f median %.3f p99 %.3f max %.3f' %
+              (len(lat), min(lat) * 1e3, statistics.median(lat) * 1e3, pct(lat, 0.99) * 1e3, max(lat) * 1e3))
+    nvalid = sum(1 for _, d in gyro if valid_gyro(d))
+
+    # No estimate from a rejected sample: a tick whose only new frames were invalid is not "valid".
+    bad = 0
+    for i, k in enumerate(complete):
+        lo = complete[i - 1]['t'] if i else -1
+        new = [d for t, d in gyro if lo < t <= k['t']]
+        if new and k['sigma']['EstimateValid'] == 1 and not any(valid_gyro(d) for d in new):
+            bad += 1
+    c.check(bad == 0, 'no estimate marked valid from rejected samples only (%d violations)' % bad)
+
+    truth = []
+    try:
+        with open(a.out + '/truth.csv') as f:
+            rd = csv.DictReader(f)
+            assert rd.fieldnames == ['unix_time_s', 'flight_time_s', 'wx_dps', 'wy_dps', 'wz_dps'], rd.fieldnames
+            truth = [(float(r['unix_time_s']), float(r['flight_time_s']), float(r['wx_dps']), float(r['wy_dps']), float(r['wz_dps'])) for r in rd]
+    except FileNotFoundError:
+        pass
+    tt = [r[0] for r in truth]
+
+    def truth_at(t):
+        i = bisect.bisect_left(tt, t)
+        best = min((j for j in (i - 1, i) if 0 <= j < len(tt)), key=lambda j: abs(tt[j] - t), default=None)
+        return truth[best] if best is not None and abs(tt[best] - t) < 0.015 else None
+
+    if a.scenario == 'nominal':
+        c.check(len(lat) >= nvalid - 2, 'every valid gyro sample produced an estimate within one period (%d of %d)' % (len(lat), nvalid))
+        ct = None
+        try:
+            m = re.search(r'Max:\s*(\d+)', open(a.out + '/cyclictest.txt').read())
+            ct = int(m[1]) * 1e-6 if m else None
+        except FileNotFoundError:
+            pass
+        p99 = pct(lat, 0.99) if lat else 1.0
+        # Target 5 ms; a UML guest on a shared host can be slower than that on its own
+        # (cyclictest's max in the same session is the platform's floor).
+        c.check(p99 <= 0.005 or (ct is not None and p99 <= ct),
+                'latency p99 %.3f ms <= 5 ms or <= the cyclictest max %.3f ms of this session' % (p99 * 1e3, (ct or 0) * 1e3))
+        errs = [[], [], []]
+        nees = []
+        for k in complete:
+            if k['sigma']['EstimateValid'] != 1: continue
+            i = sample_before(k['t'])
+            if i < 0: continue
+            tr = truth_at(gyro_t[i])
+            if tr is None or tr[1] < 2.0: continue  # settled: >= 2 s after lift-off
+            if k['status']['Mode'] != 2: continue
+            for ax, n in enumerate('XYZ'):
+                e = k['rate']['Rate%s_dps' % n] - tr[2 + ax]
+                errs[ax].append(abs(e))
+                s = k['sigma']['Sigma%s_dps' % n]
+                if s > 0: nees.append((e / s) ** 2)
+        c.check(all(len(e) > 100 for e in errs), 'settled flight estimates compared with the truth (%d per axis)' % len(errs[0]))
+        if all(errs):
+            mx = [max(e) for e in errs]
+            p99 = [pct(e, 0.99) for e in errs]
+            print('INFO settled |error| deg/s: max %s p99 %s' % (['%.4f' % x for x in mx], ['%.4f' % x for x in p99]))
+            # Foundation's flight-filter stage-1 bands (settled): max <= 0.035, p99 <= 0.020 deg/s.
+            c.check(max(mx) <= 0.035 and max(p99) <= 0.020, 'settled error within the flight-filter bands (max <= 0.035, p99 <= 0.020 deg/s)')
+            if nees:
+                print('INFO mean normalised error squared per axis: %.3f' % statistics.mean(nees))
+        c.check(all(k['status']['Mode'] == 2 for k in complete if k['t'] > gyro_t[-1] - 1.0 and k['t'] <= gyro_t[-1]), 'NAVIGATE at the end of the run')
+        c.check(int(fw['slips']) == 0, 'no slips (%s)' % fw['slips'])
+        try:
+            print('INFO cyclictest (same UML session): ' + ' '.join(open(a.out + '/cyclictest.txt').read().split()))
+        except FileNotFoundError:
+            c.check(False, 'cyclictest output present')
+
+    if a.scenario == 'faults':
+        c.check(int(fw['bad_crc']) == int(sim['crc']), 'every bad CRC counted (%s sent, %s counted)' % (sim['crc'], fw['bad_crc']))
+        c.check(int(fw['bad_dlc']) == int(sim['dlc']), 'every wrong DLC counted (%s sent, %s counted)' % (sim['dlc'], fw['bad_dlc']))
+        # Frames that pass CRC/DLC but carry NaN (raw -32768) or > 300 deg/s, counted from the log.
+        n_inv, prev_seq = 0, None
+        for t, d in gyro:
+            if len(d) != 8 or d[7] != crc8(1, d[:7]): continue
+            v = decode(ids[G], d)
+            if v['GyroSeq'] != prev_seq and not valid_gyro(d): n_inv += 1
+            prev_seq = v['GyroSeq']
+        c.check(int(fw['invalid']) >= n_inv > 0, 'NaN/saturated samples rejected as invalid (%d on the bus, %s rejected)' % (n_inv, fw['invalid']))
+        c.check(int(fw['sequence']) >= int(sim['dup']), 'duplicates rejected by sequence (%s sent, %s rejected)' % (sim['dup'], fw['sequence']))
+        c.check(int(fw['gaps']) >= int(sim['gap']), 'sequence gaps counted (%s made, %s counted)' % (sim['gap'], fw['gaps']))
+        seen = 0
+        for k in complete: seen |= int(k['status']['Health'])
+        for bit, name in ((4, 'transport_error'), (3, 'sequence_error'), (12, 'invalid_sample'), (0, 'sensor_silent')):
+            c.check(seen >> bit & 1, 'health bit %d (%s) reported in the status frame' % (bit, name))
+        rej = [k['counters']['RejectedSamples'] for k in complete]
+        c.check(rej == sorted(rej) and rej[-1] >= int(sim['nan']) + int(sim['sat']), 'RejectedSamples counter in the status frames rises to %d' % rej[-1])
+        # Silence: DEGRADED during it, NAVIGATE again within 1 s of data returning.
+        deg = [k['t'] for k in complete if k['status']['Mode'] == 3]
+        c.check(len(deg) > 0, 'DEGRADED reported during the silence (%d ticks)' % len(deg))
+        if deg:
+            # first DEGRADED episode (the one at the very end is the sensor stopping)
+            back = [k['t'] for k in complete if k['t'] > deg[0] and k['status']['Mode'] == 2]
+            resumed = [t for t in gyro_t if t > deg[0]]
+            c.check(back and resumed and back[0] - resumed[0] <= 1.0, 'NAVIGATE again %.3f s after data returned' % ((back[0] - resumed[0]) if back and resumed else -1))
+
+    if a.scenario == 'flood':
+        fl = sum(1 for f in frames if f[2] == 0x555)
+        print('INFO flood frames on the bus: %d (sim sent %s, tx_full %s)' % (fl, sim['flood'], sim['tx_full']))
+        c.check(fl >= 5 * 3900, 'flood at >= 4000 frames/s (500 kbit/s bus capacity) for 5 s recorded')
+        c.check(int(fw['samples']) == int(sim['sent']) and len(lat) >= nvalid - 2,
+                'every gyro sample processed during the flood (%s of %s read by the executive, %d of %d estimates within a period)' % (fw['samples'], sim['sent'], len(lat), nvalid))
+        c.check(int(fw['unknown_id']) == 0, 'flood stopped by the kernel filter (unknown_id %s)' % fw['unknown_id'])
+        c.check(int(fw['slips']) == 0, 'no slips during the flood (%s)' % fw['slips'])
+        if lat: c.check(max(lat) < 0.040, 'latency max %.3f ms during the flood' % (max(lat) * 1e3))
+
+    if a.scenario == 'updown':
+        ev = dict(l.split() for l in open(a.out + '/events.txt'))
+        add = float(ev['add'])
+        up = float(ev['up'])
+        after_up = [k for k in complete if up + 0.5 < k['t'] < float(ev['del'])]
+        after_add = [k for k in complete if k['t'] > add + 1.0]
+        c.check(len(after_up) > 25, 'publishing resumed after ip link up (%d ticks)' % len(after_up))
+        c.check(len(after_add) > 25, 'publishing resumed after ip link del/add (%d ticks)' % len(after_add))
+        c.check(any(k['sigma']['EstimateValid'] == 1 and k['status']['Mode'] == 2 for k in after_add), 'valid NAVIGATE estimates after re-add')
+        c.check(int(fw['down_events']) >= 1 and int(fw['reopens']) >= 1, 'down (%s) and reopen (%s) counted' % (fw['down_events'], fw['reopens']))
+        seen = 0
+        for k in complete: seen |= int(k['status']['Health'])
+        c.check(seen >> 8 & 1 or seen >> 7 & 1, 'bus_down/tx_error reported in the status frame after recovery')
+
+    if a.replay:
+        rows = list(csv.DictReader(open(a.replay)))
+        rep_t = [float(r['t_s']) for r in rows]
+        def rep_at(t):  # replay row whose newest-sample time is this gyro frame's log time
+            j = bisect.bisect_left(rep_t, t - 2e-6)
+            return rows[j] if j < len(rows) and abs(rep_t[j] - t) <= 2e-6 else None
+        n = worst = 0
+        miss = 0
+        for k in complete:
+            if k['sigma']['EstimateValid'] != 1: continue
+            i = sample_before(k['t'])
+            if i < 0: continue
+            r = rep_at(gyro_t[i])
+            if r is None:
+                miss += 1; continue
+            for ax in 'xyz':
+                live = k['rate']['Rate%s_dps' % ax.upper()]
+                d = abs(live - float(r['w%s_dps' % ax]))
+                worst = max(worst, d)
+            n += 1
+        print('INFO replay: %d live estimates matched, %d unmatched, worst |live - replay| %.6f deg/s' % (n, miss, worst))
+        c.check(n > 100 and miss <= 0.1 * (n + miss) and worst <= 0.0005 + 1e-6, 'candump replay through bins-replay gives the live estimates (within the 0.001 deg/s wire resolution)')
+    print('%s: %d check(s) failed' % (a.scenario, c.failed) if c.failed else '%s: all checks passed' % a.scenario)
+    return 1 if c.failed else 0
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,44 @@
+#!/bin/bash
+# Runs inside UML (toolchain/uml/uml-run.sh): bins-fw + bins-gyro-sim on
+# vcan0, everything on the bus recorded with `candump -l any`.
+#   e2e_guest.sh SCENARIO BIN_DIR OUT_DIR
+# Scenarios: nominal (+ cyclictest in the same session), faults, flood, updown.
+# Leaves run.log, truth.csv, fw.err, sim.err, fw.rc (and cyclictest.txt) in OUT_DIR.
+set -u
+S=$1 B=$2 O=$3
+mkdir -p "$O" && cd "$O" || exit 2
+rm -f candump-*.log run.log truth.csv fw.err sim.err fw.rc cyclictest.txt
+nap() { sleep "$1"; }
+cat >fw.toml <<'TOML'
+[can]
+backend = "socketcan"
+interface = "vcan0"
+[runtime]
+stats_interval_s = 5.0
+TOML
+candump -l any & CD=$!
+nap 0.3
+"$B/bins-fw" --config fw.toml 2>fw.err & FW=$!
+nap 0.5
+SIM=("$B/bins-gyro-sim" --iface vcan0 --profile paper2012 --seed 1 --truth-out truth.csv)
+case "$S" in
+  nominal) "${SIM[@]}" --pad-s 20 --duration-s 40 2>sim.err ;;
+  faults)  "${SIM[@]}" --pad-s 8 --duration-s 26 \
+             --faults crc:0.02,dlc:0.02,gap:0.02,dup:0.02,nan:0.02,sat:0.02,silence:16+1 2>sim.err ;;
+  flood)   "${SIM[@]}" --pad-s 4 --duration-s 13 --faults flood:6+5@4000 2>sim.err ;;
+  updown)  "${SIM[@]}" --pad-s 4 --duration-s 20 2>sim.err & SP=$!
+           nap 7;  ip link set vcan0 down; echo "down $(date +%s.%N)" >events.txt
+           nap 1.5; ip link set vcan0 up;  echo "up $(date +%s.%N)" >>events.txt
+           nap 3.5; ip link del vcan0;     echo "del $(date +%s.%N)" >>events.txt
+           nap 1.5; ip link add dev vcan0 type vcan && ip link set vcan0 up
+           echo "add $(date +%s.%N)" >>events.txt
+           wait $SP ;;
+  *) echo "unknown scenario $S" >&2; exit 2 ;;
+esac
+echo $? >sim.rc
+nap 0.3
+kill -TERM $FW; wait $FW; echo $? >fw.rc
+kill -INT $CD; wait $CD 2>/dev/null
+mv candump-*.log run.log
+if [ "$S" = nominal ]; then cyclictest -m -i 40000 -l 250 -q >cyclictest.txt 2>&1; fi
+exit 0
