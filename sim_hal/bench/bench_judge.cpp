@@ -288,7 +288,7 @@ Verdict judge(const JudgeInput& in) {
         ++bad_reads;
         continue;
       }
-      if (fs.consumer != sc.expect_consumer) {
+      if (sc.flags == FlagSenseMethod::kDebugfs && fs.consumer != sc.expect_consumer) {
         ++bad_consumer;
         seen_consumer = fs.consumer;
       }

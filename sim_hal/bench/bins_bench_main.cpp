@@ -1,13 +1,52 @@
-// bins-bench: hardware-in-the-loop bench runner (see bench.hpp).
+// bins-bench: hardware-in-the-loop bench runner for bins-fw.
+//   bins-bench run --iface can1 --config FW.toml --scenario S.toml --out DIR
+//   bins-bench jitter [-n N] [--fifo]
+// Exit status of run: 0 every check passed, 1 a check failed, 2 the run could
+// not be made (bad arguments/config, interface missing, no firmware, ...);
+// report.json is written in every case where --out is writable.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <string>
 
+#include "bench_judge.hpp"
+#include "bench_report.hpp"
+#include "bench_runner.hpp"
+#include "bench_scenario.hpp"
+#include "bins/config/config_loader.hpp"
 #include "platform_jitter.hpp"
+
+namespace {
+
+std::string utc_now_iso() {
+  std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char b[32];
+  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return b;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"bins-bench: HIL bench runner for bins-fw over a CAN interface"};
   app.require_subcommand(1);
+
+  auto* run = app.add_subcommand("run", "Play a scenario against the firmware and judge it");
+  std::string iface = "can0", config_path, scenario_path, out_dir = "bench-out";
+  int floor_n = 0;
+  bool quiet = false;
+  run->add_option("--iface", iface, "CAN interface the firmware is on (bench side)")->required();
+  run->add_option("--config", config_path, "The firmware's TOML config (CAN ids, period, program, sim model)")
+      ->required()->check(CLI::ExistingFile);
+  run->add_option("--scenario", scenario_path, "Bench scenario TOML")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", out_dir, "Report directory (report.json, report.md, *.svg, ticks.csv)");
+  run->add_option("--floor-n", floor_n, "First measure this many platform clock_nanosleep wake-ups (timing floor)")
+      ->check(CLI::Range(0, 100000));
+  run->add_flag("-q,--quiet", quiet, "No progress lines");
 
   auto* jit = app.add_subcommand("jitter", "Measure the platform's clock_nanosleep lateness at the loop rate");
   int n = 250;
@@ -22,9 +61,43 @@ int main(int argc, char** argv) {
   if (*jit) {
     const auto s = bins::bench::measure_platform_jitter(n, static_cast<std::int64_t>(period_ms * 1e6), fifo);
     std::printf("JITTER %s n=%d period_ms=%.1f lateness_us min=%.0f median=%.0f p99=%.0f max=%.0f missed=%d\n",
-                fifo ? "SCHED_FIFO" : "SCHED_OTHER", s.n, period_ms, s.min_us, s.median_us, s.p99_us,
-                s.max_us, s.late_over_period);
+                fifo ? "SCHED_FIFO" : "SCHED_OTHER", s.n, period_ms, s.min_us, s.median_us, s.p99_us, s.max_us,
+                s.late_over_period);
     return 0;
   }
-  return 0;
+
+  bins::Params fw;
+  if (auto r = bins::load_config_file(config_path, fw); !r.ok) {
+    std::fprintf(stderr, "bins-bench: firmware config: %s\n", r.error.c_str());
+    return 2;
+  }
+  bins::bench::Scenario sc;
+  if (auto r = bins::bench::load_scenario_file(scenario_path, sc); !r.ok) {
+    std::fprintf(stderr, "bins-bench: scenario: %s\n", r.error.c_str());
+    return 2;
+  }
+  bins::bench::PlatformFloor floor;
+  if (floor_n > 0) {
+    const auto s = bins::bench::measure_platform_jitter(floor_n, static_cast<std::int64_t>(fw.executive.period_s * 1e9), false);
+    floor = {true, s.n, s.median_us, s.p99_us, s.max_us, s.late_over_period};
+    std::fprintf(stderr, "bins-bench: platform floor: lateness p50 %.0f us, p99 %.0f us, max %.0f us, missed %d/%d\n",
+                 s.median_us, s.p99_us, s.max_us, s.late_over_period, s.n);
+  }
+  bins::bench::ReportMeta meta{sc.name, iface, config_path, utc_now_iso(), fw.executive.period_s};
+  bins::bench::RunOptions opt;
+  opt.iface = iface;
+  opt.progress = !quiet;
+  const bins::bench::Record rec = bins::bench::run_scenario(sc, fw, opt);
+  const bins::bench::Verdict v = bins::bench::judge({sc, rec, fw.program, fw.executive, floor});
+  std::string err;
+  if (!bins::bench::write_report(out_dir, meta, sc, rec, floor, v, err))
+    std::fprintf(stderr, "bins-bench: %s\n", err.c_str());
+  for (const auto& c : v.checks) {
+    std::printf("%s: %s figure=%g %s limit=%s%g  (%s)\n", c.pass ? "OK" : "FAIL", c.name.c_str(), c.figure,
+                c.unit.c_str(), c.relation.c_str(), c.limit, c.what.c_str());
+  }
+  std::printf("BENCH %s: %zu checks, %d failed%s%s\n", v.failed() == 0 ? "PASS" : "FAIL", v.checks.size(), v.failed(),
+              rec.abort_reason.empty() ? "" : "; aborted: ", rec.abort_reason.c_str());
+  if (!rec.abort_reason.empty()) return 2;
+  return v.failed() == 0 ? 0 : 1;
 }
