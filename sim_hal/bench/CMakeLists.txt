@@ -3,7 +3,8 @@
 # Bench-side code: allocates, uses exceptions (CLI11); never on the flight path.
 pkg_check_modules(BINS_BENCH_GPIOD REQUIRED IMPORTED_TARGET libgpiod)
 
-add_library(bins_bench_core STATIC platform_jitter.cpp bench_scenario.cpp bench_judge.cpp bench_report.cpp)
+add_library(bins_bench_core STATIC platform_jitter.cpp bench_scenario.cpp bench_judge.cpp bench_report.cpp
+  bench_debugfs.cpp)
 target_include_directories(bins_bench_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bins_bench_core PUBLIC bins_fw_options PRIVATE bins_tomlpp)
 

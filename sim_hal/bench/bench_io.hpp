@@ -7,21 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "bench_debugfs.hpp"
 #include "bench_types.hpp"
 
 namespace bins::bench {
-
-// --- /sys/kernel/debug/gpio ------------------------------------------------------
-struct DebugfsLine {
-  bool found = false;  // requested by someone (only requested lines are listed)
-  bool output = false;
-  int level = -1;      // 1 hi, 0 lo, -1 unknown
-  std::string consumer;
-};
-// Parses the kernel's gpiolib debugfs text for `chip` (e.g. "gpiochip0").
-// Returns false when the chip is not listed.
-bool parse_debugfs_gpio(const std::string& text, const std::string& chip, const std::vector<std::uint32_t>& offsets,
-                        std::vector<DebugfsLine>& out);
 
 class FlagSensor {
  public:

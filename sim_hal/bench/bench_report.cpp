@@ -69,6 +69,7 @@ std::string svg_plot(const std::string& title, const std::string& xlabel, const 
       y1 = std::max(y1, y);
     }
   if (!(x1 > x0)) { x0 = 0; x1 = 1; }
+  if (!std::isfinite(y0)) { y0 = -1; y1 = 1; }
   if (!(y1 > y0)) { y0 -= 1; y1 += 1; }
   const double W = 900, H = 420, L = 80, R = 160, T = 40, B = 50;
   auto px = [&](double x) { return L + (x - x0) / (x1 - x0) * (W - L - R); };
