@@ -46,6 +46,10 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "Report directory (report.json, report.md, *.svg, ticks.csv)");
   run->add_option("--floor-n", floor_n, "First measure this many platform clock_nanosleep wake-ups (timing floor)")
       ->check(CLI::Range(0, 100000));
+  std::string floor_from;
+  run->add_option("--floor-from", floor_from,
+                  "Timing floor from a file holding a 'bins-bench jitter' line measured in the same boot")
+      ->check(CLI::ExistingFile);
   run->add_flag("-q,--quiet", quiet, "No progress lines");
 
   auto* jit = app.add_subcommand("jitter", "Measure the platform's clock_nanosleep lateness at the loop rate");
@@ -82,6 +86,21 @@ int main(int argc, char** argv) {
     floor = {true, s.n, s.median_us, s.p99_us, s.max_us, s.late_over_period};
     std::fprintf(stderr, "bins-bench: platform floor: lateness p50 %.0f us, p99 %.0f us, max %.0f us, missed %d/%d\n",
                  s.median_us, s.p99_us, s.max_us, s.late_over_period, s.n);
+  }
+  if (!floor_from.empty()) {
+    std::FILE* f = std::fopen(floor_from.c_str(), "r");
+    char line[256] = {};
+    double mn = 0;
+    if (f == nullptr || std::fgets(line, sizeof line, f) == nullptr ||
+        std::sscanf(line, "JITTER %*s n=%d period_ms=%*f lateness_us min=%lf median=%lf p99=%lf max=%lf missed=%d",
+                    &floor.n, &mn, &floor.median_us, &floor.p99_us, &floor.max_us, &floor.missed) != 6) {
+      std::fprintf(stderr, "bins-bench: --floor-from %s: no 'JITTER ...' line from bins-bench jitter\n",
+                   floor_from.c_str());
+      if (f) std::fclose(f);
+      return 2;
+    }
+    std::fclose(f);
+    floor.measured = true;
   }
   bins::bench::ReportMeta meta{sc.name, iface, config_path, utc_now_iso(), fw.executive.period_s};
   bins::bench::RunOptions opt;
