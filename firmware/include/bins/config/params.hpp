@@ -10,6 +10,7 @@
 #include "bins/estimation/filter_params.hpp"
 #include "bins/estimation/flight_program.hpp"
 #include "bins/protocol/can_params.hpp"
+#include "bins/visibility/flag_source.hpp"
 
 namespace bins {
 
@@ -45,6 +46,7 @@ struct Params {
   SimParams sim{};
   protocol::CanParams can{};            // [can] (protocol/can_params.hpp)
   protocol::RuntimeParams runtime{};    // [runtime] (protocol/can_params.hpp)
+  visibility::VisibilityParams visibility{};  // [visibility] (visibility/flag_source.hpp)
 };
 
 }  // namespace bins
