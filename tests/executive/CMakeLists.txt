@@ -7,7 +7,7 @@ gtest_discover_tests(bins_executive_test DISCOVERY_MODE PRE_TEST)
 # EIGEN_RUNTIME_NO_MALLOC assertion is live, and links the malloc interposer.
 if(NOT BINS_SANITIZE)
   set(_alloc_src)
-  foreach(lib bins_executive bins_estimation bins_filter_bank bins_sim_hal)
+  foreach(lib bins_executive bins_estimation bins_filter_bank bins_sim_hal bins_visibility)
     get_target_property(_s ${lib} SOURCES)
     get_target_property(_d ${lib} SOURCE_DIR)
     foreach(f ${_s})

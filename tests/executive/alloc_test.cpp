@@ -14,6 +14,9 @@
 #include "bins/sim/alloc_hook.hpp"
 #include "bins/sim/sim_clock.hpp"
 #include "bins/sim/sim_gyro_input.hpp"
+#include "bins/visibility/constellation.hpp"
+#include "bins/visibility/flag_source.hpp"
+#include "bins/visibility/schedule.hpp"
 
 #ifdef NDEBUG
 #error "alloc_test must be compiled without NDEBUG so eigen_assert is live"
@@ -78,18 +81,54 @@ class AllocatingFilter final : public RateFilter {
   RateFilter& f_;
 };
 
+namespace bv = bins::visibility;
+
+// Visibility flags in the loop: a Walker 24/3/1 constellation seen from two
+// stations, a schedule that is refreshed (sliced) during the run because its
+// horizon is short. Large object: static storage, built at init.
+bv::VisibilityFlagSource g_flags;
+double g_epoch_s = 0.0;
+
+bool init_flags() {
+  bv::parse_iso8601("2026-12-14T00:00:00Z", g_epoch_s);
+  bv::WalkerParams w;
+  w.total = 24; w.planes = 3; w.phasing = 1; w.altitude_km = 1414; w.inclination_deg = 52;
+  w.epoch_unix_s = g_epoch_s - 600.0;
+  static bv::Tle tl[bv::kMaxSatellites];
+  if (bv::walker_delta(w, tl, bv::kMaxSatellites) != bv::WalkerError::kOk) return false;
+  std::string text;
+  for (unsigned i = 0; i < w.total; ++i) {
+    char a[70], b[70];
+    if (!bv::format_tle(tl[i], a, b)) return false;
+    text += std::string(tl[i].name) + "\n" + a + "\n" + b + "\n";
+  }
+  bv::VisibilityParams p;
+  p.enabled = true;
+  p.tle_files = {"mem:walker"};
+  p.stations = {{"EQ", 0.0, -40.0, 0.0, 5.0}, {"NORTH", 60.0, 15.0, 100.0, 5.0}};
+  for (unsigned i = 0; i < 8; ++i) p.flags.push_back({tl[i].name, i % 2 ? "EQ" : "NORTH", i});
+  p.horizon_h = 1.0;          // short horizon: a refresh runs inside the 150 s test span
+  p.refresh_lead_h = 0.99;
+  const bv::InitReport r = g_flags.init(p, {text}, static_cast<hal::UtcNs>(std::llround(g_epoch_s * 1e9)));
+  return r.ok;
+}
+
 struct LoopResult {
   std::uint64_t allocations = 0;
   std::uint64_t ticks = 0;
   std::uint64_t accepted = 0, rejected = 0, degraded = 0;
   bool in_flight = false;
+  std::uint64_t flag_refreshes = 0;  // schedule-refresh slices run inside the loop
+  std::uint64_t flags_seen = 0;
 };
 
 LoopResult run_loop(FilterKind kind, bool allocate_in_filter, std::uint64_t ticks) {
   Params p;
   p.sim.pad_s = 20.0;
   const auto period_ns = static_cast<std::int64_t>(std::llround(p.executive.period_s * 1e9));
-  sim::SimClock clock(0, 1'765'000'000'000'000'000);
+  EXPECT_TRUE(init_flags());  // fresh schedule from the epoch for every run
+  sim::SimClock clock(0, static_cast<hal::UtcNs>(std::llround(g_epoch_s * 1e9)));
+  const std::uint64_t slices0 = g_flags.counters().slices;
   sim::GyroModel model(p.sim, p.program);
   sim::SimFaults faults;
   faults.outlier_fraction = 0.01;  // exercise the gate and warning paths too
@@ -112,13 +151,18 @@ LoopResult run_loop(FilterKind kind, bool allocate_in_filter, std::uint64_t tick
   w.output = &out;
   w.filter = &filter;
   w.warnings = &warnings;
+  w.flags = &g_flags;
   Executive ex(ep, w);
   EXPECT_EQ(ex.start_at(0), ExecStatus::kOk);
   // ---- init done: from here on, nothing may allocate ----
   alloc::reset();
   Eigen::internal::set_is_malloc_allowed(false);
   alloc::begin_counting();
-  for (std::uint64_t k = 0; k < ticks; ++k) ex.tick();
+  std::uint32_t seen = 0;
+  for (std::uint64_t k = 0; k < ticks; ++k) {
+    ex.tick();
+    seen |= ex.last_published().visibility;
+  }
   alloc::end_counting();
   Eigen::internal::set_is_malloc_allowed(true);
   LoopResult r;
@@ -128,6 +172,8 @@ LoopResult run_loop(FilterKind kind, bool allocate_in_filter, std::uint64_t tick
   r.rejected = ex.counters().rejected_total();
   r.degraded = ex.counters().degraded_entries;
   r.in_flight = ex.in_flight();
+  r.flag_refreshes = g_flags.counters().slices - slices0;
+  r.flags_seen = seen;
   return r;
 }
 
@@ -144,6 +190,8 @@ TEST_P(NoHeapAfterInit, ThousandsOfTicksThroughPadLiftoffStagingFaults) {
     EXPECT_GT(r.rejected, 10u) << "the gate path ran";
   }
   EXPECT_GE(r.degraded, 1u) << "the DEGRADED path ran";
+  EXPECT_NE(r.flags_seen, 0u) << "visibility flags were looked up and some were set";
+  EXPECT_GT(r.flag_refreshes, 0u) << "a sliced schedule refresh ran inside the loop";
   EXPECT_EQ(r.allocations, 0u) << "heap allocations in the flight loop";
 }
 
