@@ -14,5 +14,6 @@ if(TARGET bins_hal_linux_can AND TARGET bins_protocol AND TARGET bins_sim_hal)
   target_link_libraries(bins_bench_player PUBLIC bins_bench_core
     PRIVATE bins_hal_linux_can bins_protocol bins_sim_hal PkgConfig::BINS_BENCH_GPIOD)
   add_executable(bins-bench bins_bench_main.cpp)
-  target_link_libraries(bins-bench PRIVATE bins_bench_player bins_config bins_cli11)
+  find_package(Threads REQUIRED)
+  target_link_libraries(bins-bench PRIVATE bins_bench_player bins_config bins_cli11 Threads::Threads)
 endif()

@@ -139,7 +139,8 @@ Verdict judge(const JudgeInput& in) {
   a.le("cadence.missed_ticks", missed, allowed, "ticks",
        fmt("tick gaps over 1.5 periods in %.0f ticks (allowed: platform floor rate x ticks + %.0f)",
            n_ticks, lim.extra_missed_ticks));
-  a.le("cadence.counter_jumps", counter_jumps, 0, "ticks", "tick counter not advancing by the elapsed periods");
+  a.le("cadence.counter_jumps", counter_jumps, allowed, "ticks",
+       "tick counter not advancing by the elapsed periods (allowed as missed ticks)");
   a.le("cadence.incomplete_ticks", incomplete, 0, "ticks", "ticks missing one of rate/sigma/status/counters");
   const double slips = static_cast<double>(rec.ticks.back().slips) - static_cast<double>(rec.ticks.front().slips);
   a.le("cadence.firmware_slips", slips, allowed, "ticks", "firmware's own slip counter over the run");
@@ -193,7 +194,14 @@ Verdict judge(const JudgeInput& in) {
   bool align_before = false, nav_before = false;
   double first_nav = kNaN;
   int off_nominal = 0;
+  // After the bench stops sending, the firmware rightly degrades: judge modes
+  // only while samples flow.
+  double last_sent = 0;
+  for (const auto& s : rec.sent)
+    if (s.sent) last_sent = s.t_s;
+  const double modes_until = last_sent + in.executive.silence_limit_samples * period;
   for (const FwTick& t : rec.ticks) {
+    if (t.t_s > modes_until) break;
     if (!t.has_status) continue;
     const auto m = static_cast<Mode>(t.mode);
     if (!std::isfinite(treq) || t.t_s < treq) {

@@ -212,12 +212,12 @@ bool write_report(const std::string& dir, const ReportMeta& meta, const Scenario
   std::vector<Series> es = {{"x err", "#d62728", {}}, {"y err", "#2ca02c", {}}, {"z err", "#1f77b4", {}},
                             {"+3 sigma z", "#1f77b4", {}, true}, {"-3 sigma z", "#1f77b4", {}, true}};
   std::ostringstream csv;
-  csv << "t_s,flight_time_s,counter,mode,health,visibility,valid,rate_x,rate_y,rate_z,sigma_x,sigma_y,sigma_z,"
+  csv << "t_s,t_read_s,flight_time_s,counter,mode,health,visibility,valid,rate_x,rate_y,rate_z,sigma_x,sigma_y,sigma_z,"
          "truth_x,truth_y,truth_z,sample_t_s\n";
   for (const FwTick& t : rec.ticks) {
     const int si = sample_before(rec, t.t_s);
     const SentSample* s = si >= 0 ? &rec.sent[static_cast<std::size_t>(si)] : nullptr;
-    csv << num(t.t_s) << ',' << (s ? num(s->flight_time_s) : "") << ',' << int(t.counter) << ',' << int(t.mode) << ','
+    csv << num(t.t_s) << ',' << num(t.t_read_s) << ',' << (s ? num(s->flight_time_s) : "") << ',' << int(t.counter) << ',' << int(t.mode) << ','
         << t.health << ',' << t.visibility << ',' << t.valid;
     for (double r : t.rate_dps) csv << ',' << num(r);
     for (double r : t.sigma_dps) csv << ',' << num(r);
@@ -229,6 +229,15 @@ bool write_report(const std::string& dir, const ReportMeta& meta, const Scenario
     es[4].pts.push_back({s->flight_time_s, -3 * t.sigma_dps[2]});
   }
   if (!write_file(dir + "/ticks.csv", csv.str(), error)) return false;
+  std::ostringstream sv;
+  sv << "t_s,flight_time_s,seq,fault,sent,truth_x,truth_y,truth_z,measured_x,measured_y,measured_z\n";
+  for (const SentSample& s : rec.sent) {
+    sv << num(s.t_s) << ',' << num(s.flight_time_s) << ',' << int(s.seq) << ',' << to_string(s.fault) << ',' << s.sent;
+    for (double x : s.truth_dps) sv << ',' << num(x);
+    for (double x : s.measured_dps) sv << ',' << num(x);
+    sv << '\n';
+  }
+  if (!write_file(dir + "/samples.csv", sv.str(), error)) return false;
   if (!write_file(dir + "/errors.svg",
                   svg_plot("estimate - truth (" + meta.scenario_name + ")", "time from lift-off, s", "deg/s", es), error))
     return false;

@@ -2,7 +2,8 @@
 // bins-bench outputs: DIR/report.json (schema "bins-bench/1": every check
 // with its figure and limit, plus the distributions), DIR/report.md (short
 // summary), DIR/errors.svg (estimate - truth per axis with +-3 sigma),
-// DIR/period.svg (tick period over the run), DIR/ticks.csv (raw record).
+// DIR/period.svg (tick period over the run), DIR/ticks.csv and DIR/samples.csv
+// (the raw record: firmware ticks, gyro samples sent).
 #include <string>
 
 #include "bench_judge.hpp"

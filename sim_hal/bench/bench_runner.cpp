@@ -43,8 +43,10 @@ class Player {
     if (sc_.liftoff == LiftoffMethod::kExec || sc_.liftoff == LiftoffMethod::kGpio) {
       if (!(liftoff_ = make_liftoff_driver(sc_, err))) return abort(err);
     }
+    // The model's time starts one period before the bench's t = 0 (its drift
+    // term is singular at 0): its lift-off at pad_s + period is bench t = pad_s.
     SimParams sim = fw_.sim;
-    sim.pad_s = sc_.pad_s;
+    sim.pad_s = sc_.pad_s + fw_.executive.period_s;
     model_ = std::make_unique<sim::GyroModel>(sim, fw_.program);
     model_->start_run(sc_.seed, 0);
     play();
@@ -147,7 +149,7 @@ class Player {
   void send_sample(std::int64_t k, double t) {
     const sim::GyroTruthSample g = model_->sample(t + fw_.executive.period_s);  // power-on time > 0
     SentSample s;
-    s.flight_time_s = t - sc_.pad_s;  // the truth lifts off at the request time
+    s.flight_time_s = g.flight_time_s;  // the truth lifts off at the request time
     for (std::size_t a = 0; a < 3; ++a) {
       s.truth_dps[a] = g.truth_dps[static_cast<Eigen::Index>(a)];
       s.measured_dps[a] = g.measured_dps[static_cast<Eigen::Index>(a)];
@@ -237,6 +239,7 @@ class Player {
         rec_.ticks.back().*has) {
       FwTick nt;
       nt.t_s = t;
+      nt.t_read_s = t_read_;
       nt.counter = counter;
       rec_.ticks.push_back(nt);
     }
@@ -246,6 +249,7 @@ class Player {
   void on_frame(const hal::CanFrame& f) {
     if (f.error) return;  // counted by the backend
     const double t = static_cast<double>(f.t_ns - t0_ns_) * 1e-9;
+    const double t_read = now_s();
     const auto& ids = fw_.can;
     if (f.id == ids.gyro_id || f.id == ids.command_id) {
       ++rec_.bus.own_echo;
@@ -257,7 +261,8 @@ class Player {
       return;
     }
     ++rec_.bus.fw_frames;
-    last_fw_s_ = std::max(last_fw_s_, now_s());
+    last_fw_s_ = std::max(last_fw_s_, t_read);
+    t_read_ = t_read;
     if (f.id == ids.rate_id) {
       protocol::EstimatePayload e;
       if (protocol::decode_rate(f.data.data(), f.dlc, e) != DecodeStatus::kOk) return bad();
@@ -305,6 +310,7 @@ class Player {
   std::map<const FaultSpec*, bool> gap_done_;
   std::int64_t t0_ns_ = 0;
   double last_fw_s_ = 0;
+  double t_read_ = 0;
   std::uint8_t seq_ = 0;
   Record rec_;
 };

@@ -104,6 +104,7 @@ struct SentSample {
 // carrying the same 4-bit counter, grouped in arrival order.
 struct FwTick {
   double t_s = kNaN;  // receive time of the tick's first frame (kernel timestamp)
+  double t_read_s = kNaN;  // when the bench read that frame (diagnostics)
   std::uint8_t counter = 0;
   bool has_rate = false, has_sigma = false, has_status = false, has_counters = false;
   std::array<double, 3> rate_dps{kNaN, kNaN, kNaN};

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <ctime>
 #include <string>
+#include <thread>
 
 #include "bench_judge.hpp"
 #include "bench_report.hpp"
@@ -50,6 +51,10 @@ int main(int argc, char** argv) {
   run->add_option("--floor-from", floor_from,
                   "Timing floor from a file holding a 'bins-bench jitter' line measured in the same boot")
       ->check(CLI::ExistingFile);
+  bool floor_concurrent = false;
+  run->add_flag("--floor-concurrent", floor_concurrent,
+                "Measure the platform's clock_nanosleep lateness in a thread during the run and judge missed "
+                "ticks against it (same machine, same time: the emulated flight computer)");
   run->add_flag("-q,--quiet", quiet, "No progress lines");
 
   auto* jit = app.add_subcommand("jitter", "Measure the platform's clock_nanosleep lateness at the loop rate");
@@ -66,7 +71,7 @@ int main(int argc, char** argv) {
     const auto s = bins::bench::measure_platform_jitter(n, static_cast<std::int64_t>(period_ms * 1e6), fifo);
     std::printf("JITTER %s n=%d period_ms=%.1f lateness_us min=%.0f median=%.0f p99=%.0f max=%.0f missed=%d\n",
                 fifo ? "SCHED_FIFO" : "SCHED_OTHER", s.n, period_ms, s.min_us, s.median_us, s.p99_us, s.max_us,
-                s.late_over_period);
+                s.missed);
     return 0;
   }
 
@@ -83,9 +88,9 @@ int main(int argc, char** argv) {
   bins::bench::PlatformFloor floor;
   if (floor_n > 0) {
     const auto s = bins::bench::measure_platform_jitter(floor_n, static_cast<std::int64_t>(fw.executive.period_s * 1e9), false);
-    floor = {true, s.n, s.median_us, s.p99_us, s.max_us, s.late_over_period};
+    floor = {true, s.n, s.median_us, s.p99_us, s.max_us, s.missed};
     std::fprintf(stderr, "bins-bench: platform floor: lateness p50 %.0f us, p99 %.0f us, max %.0f us, missed %d/%d\n",
-                 s.median_us, s.p99_us, s.max_us, s.late_over_period, s.n);
+                 s.median_us, s.p99_us, s.max_us, s.missed, s.n);
   }
   if (!floor_from.empty()) {
     std::FILE* f = std::fopen(floor_from.c_str(), "r");
@@ -106,7 +111,21 @@ int main(int argc, char** argv) {
   bins::bench::RunOptions opt;
   opt.iface = iface;
   opt.progress = !quiet;
+  std::thread floor_thread;
+  bins::bench::LatenessStats during;
+  if (floor_concurrent) {
+    const int nf = static_cast<int>(std::floor((sc.pad_s + sc.flight_s) / fw.executive.period_s));
+    floor_thread = std::thread([&] {
+      during = bins::bench::measure_platform_jitter(nf, static_cast<std::int64_t>(fw.executive.period_s * 1e9), false);
+    });
+  }
   const bins::bench::Record rec = bins::bench::run_scenario(sc, fw, opt);
+  if (floor_thread.joinable()) {
+    floor_thread.join();
+    floor = {true, during.n, during.median_us, during.p99_us, during.max_us, during.missed};
+    std::fprintf(stderr, "bins-bench: platform floor during the run: lateness p50 %.0f us, p99 %.0f us, max %.0f us, "
+                 "late > half a period %d/%d\n", during.median_us, during.p99_us, during.max_us, during.missed, during.n);
+  }
   const bins::bench::Verdict v = bins::bench::judge({sc, rec, fw.program, fw.executive, floor});
   std::string err;
   if (!bins::bench::write_report(out_dir, meta, sc, rec, floor, v, err))

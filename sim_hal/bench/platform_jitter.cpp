@@ -24,7 +24,7 @@ LatenessStats lateness_stats(std::vector<double> v, double period_us) {
   s.median_us = at(0.5);
   s.p99_us = at(0.99);
   s.max_us = v.back();
-  s.late_over_period = static_cast<int>(std::count_if(v.begin(), v.end(), [&](double x) { return x > period_us; }));
+  s.missed = static_cast<int>(std::count_if(v.begin(), v.end(), [&](double x) { return x > period_us / 2; }));
   return s;
 }
 

@@ -11,7 +11,9 @@ namespace bins::bench {
 struct LatenessStats {
   int n = 0;
   double min_us = 0, median_us = 0, p99_us = 0, max_us = 0;
-  int late_over_period = 0;  // wake-ups later than one whole period (missed ticks)
+  // Wake-ups later than half a period: a loop woken that late shows a tick gap
+  // over 1.5 periods, which is how the bench counts a missed firmware tick.
+  int missed = 0;
 };
 
 // Percentiles of a sample set (sorted copy; nearest rank).

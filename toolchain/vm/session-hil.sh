@@ -22,7 +22,7 @@ fi
 
 step "bins-bench on can1: scenario $(basename "$SCN")"
 bins-bench run --iface can1 --config "$CFG" --scenario "$SCN" --out /tmp/bench \
-  --floor-from /tmp/jitter.txt -q > /tmp/bench.txt 2>/tmp/bench.err; rc=$?
+  --floor-from /tmp/jitter.txt --floor-concurrent -q > /tmp/bench.txt 2>/tmp/bench.err; rc=$?
 cat /tmp/bench.err /tmp/bench.txt
 chk test "$rc" = 0
 fw_t1=$(uptime_s)
@@ -33,7 +33,7 @@ chk kill -TERM $fw
 wait $fw; fwrc=$?
 tail -3 /tmp/fw.log
 chk test "$fwrc" = 0
-for f in report.json report.md errors.svg period.svg ticks.csv; do
+for f in report.json report.md errors.svg period.svg ticks.csv samples.csv; do
   [ -e /tmp/bench/$f ] && export_file "$f" /tmp/bench/$f
 done
 
