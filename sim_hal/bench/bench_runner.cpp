@@ -182,12 +182,14 @@ class Player {
     if (s.fault == FaultKind::kBadCrc) fr.data[7] ^= 0x5A;
     if (s.fault == FaultKind::kWrongDlc) fr.dlc = 7;
     s.sent = s.fault != FaultKind::kSilence;
+    // Taken just before the write: on a one-CPU machine the firmware may run
+    // (and answer) before this process resumes after it.
+    s.t_s = now_s();
     if (s.sent) {
       send(fr);
       if (s.fault == FaultKind::kDuplicate) send(fr);
       ++seq_;
     }
-    s.t_s = now_s();
     (void)k;
     rec_.sent.push_back(s);
   }
