@@ -12,3 +12,8 @@ else()
   add_library(bins_alloc_hook OBJECT alloc_hook_stub.cpp)
   target_include_directories(bins_alloc_hook PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
 endif()
+
+# In-memory CAN bus (issue 3): lets the sim and tests run the CAN protocol code.
+add_library(bins_sim_can STATIC sim_can.cpp)
+target_include_directories(bins_sim_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
+target_link_libraries(bins_sim_can PUBLIC bins_hal_api PRIVATE bins_strict bins_fw_flight_path)

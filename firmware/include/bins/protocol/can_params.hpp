@@ -1,0 +1,73 @@
+#pragma once
+// [can] section of the TOML: which CAN backend the firmware uses and the
+// frame identifiers (defaults = firmware/protocol/bins.dbc). Loaded once at init.
+//
+//   [can]
+//   backend = "sim"            # "sim" (in-memory bus) or "socketcan"
+//   interface = "vcan0"        # SocketCAN interface name (1..15 chars)
+//   gyro_id = 0x100            # GyroSample      (11-bit ids, 0..0x7FF, all distinct)
+//   rate_id = 0x210            # BinsRate
+//   sigma_id = 0x211           # BinsSigma
+//   status_id = 0x212          # BinsStatus
+//   counters_id = 0x213        # BinsCounters
+//   command_id = 0x300         # BinsCommand
+//   max_frames_per_poll = 256  # bound on frames read per input poll (1..4096)
+//   reopen_interval_s = 0.2    # retry period while the interface is down/gone
+#include <array>
+#include <cstdint>
+
+namespace bins::config {
+class TableReader;
+}
+
+namespace bins::protocol {
+
+enum class CanBackend : std::uint8_t { kSim = 0, kSocketCan = 1 };
+
+inline constexpr std::size_t kIfNameMax = 15;  // IFNAMSIZ - 1
+
+struct CanParams {
+  CanBackend backend = CanBackend::kSim;
+  std::array<char, kIfNameMax + 1> interface{'v', 'c', 'a', 'n', '0', '\0'};
+  std::uint32_t gyro_id = 0x100;
+  std::uint32_t rate_id = 0x210;
+  std::uint32_t sigma_id = 0x211;
+  std::uint32_t status_id = 0x212;
+  std::uint32_t counters_id = 0x213;
+  std::uint32_t command_id = 0x300;
+  std::uint32_t max_frames_per_poll = 256;
+  double reopen_interval_s = 0.2;
+};
+
+// [runtime] section: how bins-fw runs on Linux.
+//   [runtime]
+//   rt_priority = 0            # 1..99: SCHED_FIFO priority; 0: normal scheduling
+//   lock_memory = false        # mlockall(MCL_CURRENT | MCL_FUTURE)
+//   phase_lock = true          # lock the tick phase to the arriving samples
+//   phase_margin_s = 0.0005    # deadline = predicted arrival + margin
+//   sample_wait_s = 0.008      # after the deadline, wait up to this for the sample
+//   phase_gain = 0.3           # fraction of the phase error corrected per sample
+//   stats_interval_s = 0.0     # >0: a counters line on stderr every interval
+// Failing to get SCHED_FIFO or mlockall is a warning, not an error.
+struct RuntimeParams {
+  std::uint32_t rt_priority = 0;
+  bool lock_memory = false;
+  bool phase_lock = true;
+  double phase_margin_s = 0.0005;
+  double sample_wait_s = 0.008;
+  double phase_gain = 0.3;
+  double stats_interval_s = 0.0;
+};
+
+// Sets the interface name; false (unchanged) if empty or longer than kIfNameMax.
+bool set_interface(CanParams& p, const char* name);
+
+}  // namespace bins::protocol
+
+namespace bins::config {
+// Reads the optional [can] table of `root` into `p` (range-checked; the first
+// error is recorded in the reader's ErrorSink). Link bins_protocol_config.
+void load_can_section(TableReader& root, protocol::CanParams& p);
+// Reads the optional [runtime] table (same conventions).
+void load_runtime_section(TableReader& root, protocol::RuntimeParams& p);
+}  // namespace bins::config

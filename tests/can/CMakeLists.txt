@@ -1,0 +1,24 @@
+# SocketCAN backend tests. Unit (host): POSIX clock. vcan (real kernel CAN
+# inside user-mode Linux through toolchain/uml/uml-run.sh; never skipped: a
+# missing UML or CAN stack fails the test).
+set(BINS_UML_RUN ${PROJECT_SOURCE_DIR}/toolchain/uml/uml-run.sh CACHE INTERNAL "UML runner")
+
+add_executable(posix_clock_tests posix_clock_test.cpp)
+target_link_libraries(posix_clock_tests PRIVATE bins_test_main bins_hal_linux_can)
+gtest_discover_tests(posix_clock_tests PROPERTIES LABELS "unit;can")
+
+add_executable(socketcan_tests socketcan_test.cpp)
+target_link_libraries(socketcan_tests PRIVATE bins_test_main bins_hal_linux_can)
+# One UML boot for the whole group.
+add_test(NAME vcan.socketcan_backend
+  COMMAND env UML_TIMEOUT=120 bash ${BINS_UML_RUN} $<TARGET_FILE:socketcan_tests> --gtest_brief=1)
+set_tests_properties(vcan.socketcan_backend PROPERTIES LABELS "vcan" TIMEOUT 200)
+
+# End-to-end on vcan0: bins-fw + bins-gyro-sim inside UML, recorded with
+# candump -l, analysed independently through the DBC (analyze_run.py).
+foreach(scenario nominal faults flood updown)
+  add_test(NAME vcan.e2e_${scenario}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e_vcan.sh ${scenario} $<TARGET_FILE_DIR:bins-fw>
+            ${CMAKE_CURRENT_BINARY_DIR}/e2e ${PROJECT_SOURCE_DIR} $<TARGET_FILE:bins-replay>)
+  set_tests_properties(vcan.e2e_${scenario} PROPERTIES LABELS "vcan" TIMEOUT 240 RUN_SERIAL TRUE)
+endforeach()

@@ -1,0 +1,34 @@
+set(BINS_SGP4_DATA_DIR "/usr/lib/python3/dist-packages/sgp4" CACHE PATH
+    "Directory holding Vallado's SGP4-VER.TLE and tcppver.out (Debian python3-sgp4)")
+
+add_executable(test_visibility
+  test_tle.cpp test_sgp4_vallado.cpp test_schedule.cpp)
+target_link_libraries(test_visibility PRIVATE bins_visibility bins_test_main bins_warnings)
+target_compile_definitions(test_visibility PRIVATE
+  BINS_SGP4_DATA_DIR="${BINS_SGP4_DATA_DIR}")
+gtest_discover_tests(test_visibility PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Flag source and its config section (own binary: it replaces operator new
+# to prove the loop path allocation-free).
+add_executable(test_visibility_flags test_flag_source.cpp)
+target_link_libraries(test_visibility_flags PRIVATE bins_visibility_config bins_test_main bins_tomlpp bins_warnings)
+# The replaced global operator new/delete pair (malloc/free) trips GCC 12.
+target_compile_options(test_visibility_flags PRIVATE -Wno-mismatched-new-delete)
+gtest_discover_tests(test_visibility_flags PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Independent implementation: Skyfield (Debian python3-skyfield), via the CLI.
+add_test(NAME visibility_vs_skyfield
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/skyfield_check.py
+          --cli $<TARGET_FILE:bins-visibility> --workdir ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(visibility_vs_skyfield PROPERTIES LABELS unit TIMEOUT 300)
+
+# CLI: bad input gives a clear message and a non-zero exit.
+add_test(NAME visibility_cli_bad_input
+  COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:bins-visibility> ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(visibility_cli_bad_input PROPERTIES LABELS unit)
+
+if(BINS_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_visibility bench_visibility.cpp)
+  target_link_libraries(bench_visibility PRIVATE bins_visibility benchmark::benchmark bins_warnings)
+endif()
