@@ -37,8 +37,17 @@ if(_fc_build)
       "'${_vm}/fetch.sh' '${BINS_VM_CACHE_DIR}' && '${_vm}/build-image.sh' '${_fc_build}' '${BINS_VM_CACHE_DIR}' '${_img}'")
     set_tests_properties(hil.image PROPERTIES LABELS hil FIXTURES_SETUP hil_image
       FIXTURES_REQUIRED "${_fc_fixture}" TIMEOUT 300)
-    add_test(NAME hil.platform COMMAND ${_vm}/run-vm.sh ${_img} ${CMAKE_BINARY_DIR}/vm-run/platform smoke)
-    set_tests_properties(hil.platform PROPERTIES LABELS hil FIXTURES_REQUIRED hil_image TIMEOUT 200
-      RUN_SERIAL ON)
+    if(TARGET bins-fw AND TARGET bins-bench)
+      # One boot: the platform checks, then bins-fw on can0 against bins-bench
+      # on can1 (toolchain/vm/session-hil.sh); reports land in vm-run/hil.
+      add_test(NAME hil.bench COMMAND ${_vm}/run-vm.sh ${_img} ${CMAKE_BINARY_DIR}/vm-run/hil hil)
+      set_tests_properties(hil.bench PROPERTIES LABELS hil FIXTURES_REQUIRED hil_image TIMEOUT 300
+        RUN_SERIAL ON)
+    else()
+      # Until the firmware and the bench exist in the tree: the platform checks only.
+      add_test(NAME hil.platform COMMAND ${_vm}/run-vm.sh ${_img} ${CMAKE_BINARY_DIR}/vm-run/platform smoke)
+      set_tests_properties(hil.platform PROPERTIES LABELS hil FIXTURES_REQUIRED hil_image TIMEOUT 200
+        RUN_SERIAL ON)
+    endif()
   endif()
 endif()

@@ -100,7 +100,7 @@ TEST(BenchScenario, MissingFileIsAnError) {
 }
 
 TEST(BenchScenario, ShippedScenariosLoad) {
-  for (const char* f : {"hil-vm.toml", "bench-can0.toml"}) {
+  for (const char* f : {"hil-vm.toml", "hil-vm-can.toml", "bench-can0.toml"}) {
     Scenario sc;
     const auto r = load_scenario_file(std::string(BINS_SCENARIO_DIR) + "/" + f, sc);
     EXPECT_TRUE(r.ok) << f << ": " << r.error;

@@ -49,6 +49,7 @@ rc=${PIPESTATUS[0]}
 d=$(( ${EPOCHREALTIME/./} - ${t0/./} ))
 printf 'HOST: qemu rc=%s vm_wall_s=%d.%03d\n' "$rc" $((d/1000000)) $((d%1000000/1000)) | tee -a "$LOG"
 if [ "$rc" = 124 ] || [ "$rc" = 137 ]; then echo "HOST: FAIL: timeout after ${TMO}s" | tee -a "$LOG"; exit 1; fi
+sed -n 's/^\[[ 0-9.]*\] BINS-METRIC //p' "$LOG" > "$O/metrics.txt"
 nf=$(grep -c 'FAIL:' "$LOG")
 if ! grep -q 'BINS-VM-DONE fails=0 ' "$LOG" || [ "$nf" != 0 ]; then
   echo "HOST: FAIL: session did not pass ($nf FAIL lines)"; grep 'FAIL:' "$LOG" | head -20; exit 1

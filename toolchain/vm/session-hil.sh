@@ -4,7 +4,13 @@
 # scenario (gyro + faults, lift-off via PL061 line 3 from the host, flags read
 # back through debugfs), then the bench's bad-input cases.
 CFG=${BINS_HIL_CONFIG:-/etc/bins/vm/bins-hil.toml}
-SCN=${BINS_HIL_SCENARIO:-/usr/share/bins/bench/hil-vm.toml}
+if [ -z "${BINS_HIL_SCENARIO:-}" ]; then
+  if grep -q '^\[gpio\]' "$CFG"; then SCN=/usr/share/bins/bench/hil-vm.toml
+  else
+    SCN=/usr/share/bins/bench/hil-vm-can.toml
+    echo "NOTE: $CFG has no [gpio] section: lift-off by CAN command, no GPIO read-back"
+  fi
+else SCN=$BINS_HIL_SCENARIO; fi
 
 step "bins-fw on can0"
 chk test -x /usr/bin/bins-fw -a -x /usr/bin/bins-bench
@@ -14,7 +20,7 @@ bins-fw --config "$CFG" --iface can0 > /tmp/fw.log 2>&1 & fw=$!
 # Up when it holds its GPIO lines (gpio configured) or after 1 s.
 n=0; until gpioinfo gpiochip0 2>/dev/null | grep -q '"bins-fw"' || [ $n -ge 10 ]; do sleep 0.1; n=$((n+1)); done
 chk kill -0 $fw
-if grep -q '^\[gpio' "$CFG"; then
+if grep -q '^\[gpio\]' "$CFG"; then
   gpioinfo gpiochip0
   chk sh -c "gpioinfo gpiochip0 | grep -q 'line   3:.*\"bins-fw\".*input'"
   chk sh -c "gpioinfo gpiochip0 | grep -q 'line   0:.*\"bins-fw\".*output'"
