@@ -170,7 +170,9 @@ Verdict judge(const JudgeInput& in) {
       stage_max[ust][static_cast<std::size_t>(ax)] =
           std::isfinite(e) ? std::max(stage_max[ust][static_cast<std::size_t>(ax)], e) : kInf;
       ++judged;
-      if (std::isfinite(e) && std::isfinite(sg) && e <= 3.0 * sg) ++covered;
+      if (std::isfinite(e) && std::isfinite(sg) &&
+          e <= 3.0 * std::max(sg, lim.sigma_resolution_dps) + 0.5 * lim.rate_resolution_dps)
+        ++covered;
     }
   }
   a.le("latency.p99_ms", percentile(lat_ms, 0.99), lim.latency_p99_ms, "ms",
@@ -187,7 +189,9 @@ Verdict judge(const JudgeInput& in) {
     }
   }
   a.ge("accuracy.sigma_coverage", judged > 0 ? static_cast<double>(covered) / judged : kNaN,
-       lim.sigma_coverage_min, "fraction", "settled errors within the published 3 sigma");
+       lim.sigma_coverage_min, "fraction",
+       fmt("settled errors within the published 3 sigma (sigma floored at %.4g, plus half the rate resolution %.4g deg/s)",
+           lim.sigma_resolution_dps, lim.rate_resolution_dps));
 
   // --- modes and lift-off -----------------------------------------------------------
   const double treq = rec.liftoff_request_t_s;

@@ -63,7 +63,11 @@ struct Limits {
   double latency_max_ms = 40.0;
   std::vector<double> band_dps{0.083, 0.066, 0.056};  // per stage: settled max |error|
   double settle_s = 2.0;                // excluded after each stage start and each fault
-  double sigma_coverage_min = 0.95;     // fraction of settled |error| <= 3 sigma
+  double sigma_coverage_min = 0.95;     // fraction of settled |error| <= 3 sigma (+ wire resolution)
+  // Wire resolutions (the DBC's factors; the player sets them from the codec):
+  // a published sigma below its resolution reads 0, a rate is rounded.
+  double rate_resolution_dps = 0.001;
+  double sigma_resolution_dps = 0.0001;
   double liftoff_max_s = 1.0;           // lift-off request -> NAVIGATE
   double startup_timeout_s = 5.0;       // first firmware frame
   double error_frame_abort_s = 2.0;     // error frames without any firmware frame -> abort

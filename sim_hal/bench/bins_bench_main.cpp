@@ -17,6 +17,7 @@
 #include "bench_runner.hpp"
 #include "bench_scenario.hpp"
 #include "bins/config/config_loader.hpp"
+#include "bins/protocol/codec.hpp"
 #include "platform_jitter.hpp"
 
 namespace {
@@ -85,6 +86,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bins-bench: scenario: %s\n", r.error.c_str());
     return 2;
   }
+  // Wire resolutions from the codec (bins.dbc): RateX_dps and SigmaX_dps factors.
+  sc.limits.rate_resolution_dps = bins::protocol::message_def(bins::protocol::Message::kRate).signals[0].factor;
+  sc.limits.sigma_resolution_dps = bins::protocol::message_def(bins::protocol::Message::kSigma).signals[0].factor;
   bins::bench::PlatformFloor floor;
   if (floor_n > 0) {
     const auto s = bins::bench::measure_platform_jitter(floor_n, static_cast<std::int64_t>(fw.executive.period_s * 1e9), false);

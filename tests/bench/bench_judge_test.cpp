@@ -308,3 +308,20 @@ TEST(BenchJudge, UnheldLinesAreReadErrors) {
 
 }  // namespace
 }  // namespace bins::bench
+
+namespace bins::bench {
+namespace {
+TEST(BenchJudge, SigmaBelowTheWireResolutionIsNotOverconfidence) {
+  Fixture f;
+  // The filter is certain (sigma 1e-6, published as 0) and right to 1e-5.
+  for (auto& t : f.rec.ticks) {
+    t.sigma_dps = {0.0, 0.0, 0.0};
+    t.rate_dps[2] -= 0.01 - 1e-5;
+  }
+  EXPECT_TRUE(find(f.run(), "accuracy.sigma_coverage")->pass);
+  // ... but an error of 1 mdeg/s with sigma 0 is.
+  for (auto& t : f.rec.ticks) t.rate_dps[2] += 0.001;
+  EXPECT_FALSE(find(f.run(), "accuracy.sigma_coverage")->pass);
+}
+}  // namespace
+}  // namespace bins::bench
