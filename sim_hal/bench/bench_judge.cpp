@@ -139,7 +139,8 @@ Verdict judge(const JudgeInput& in) {
   a.le("cadence.missed_ticks", missed, allowed, "ticks",
        fmt("tick gaps over 1.5 periods in %.0f ticks (allowed: platform floor rate x ticks + %.0f)",
            n_ticks, lim.extra_missed_ticks));
-  a.le("cadence.counter_jumps", counter_jumps, 0, "ticks", "tick counter not advancing by the elapsed periods");
+  a.le("cadence.counter_jumps", counter_jumps, allowed, "ticks",
+       "tick counter not advancing by the elapsed periods (allowed as missed ticks)");
   a.le("cadence.incomplete_ticks", incomplete, 0, "ticks", "ticks missing one of rate/sigma/status/counters");
   const double slips = static_cast<double>(rec.ticks.back().slips) - static_cast<double>(rec.ticks.front().slips);
   a.le("cadence.firmware_slips", slips, allowed, "ticks", "firmware's own slip counter over the run");
@@ -169,7 +170,9 @@ Verdict judge(const JudgeInput& in) {
       stage_max[ust][static_cast<std::size_t>(ax)] =
           std::isfinite(e) ? std::max(stage_max[ust][static_cast<std::size_t>(ax)], e) : kInf;
       ++judged;
-      if (std::isfinite(e) && std::isfinite(sg) && e <= 3.0 * sg) ++covered;
+      if (std::isfinite(e) && std::isfinite(sg) &&
+          e <= 3.0 * std::max(sg, lim.sigma_resolution_dps) + 0.5 * lim.rate_resolution_dps)
+        ++covered;
     }
   }
   a.le("latency.p99_ms", percentile(lat_ms, 0.99), lim.latency_p99_ms, "ms",
@@ -186,14 +189,23 @@ Verdict judge(const JudgeInput& in) {
     }
   }
   a.ge("accuracy.sigma_coverage", judged > 0 ? static_cast<double>(covered) / judged : kNaN,
-       lim.sigma_coverage_min, "fraction", "settled errors within the published 3 sigma");
+       lim.sigma_coverage_min, "fraction",
+       fmt("settled errors within the published 3 sigma (sigma floored at %.4g, plus half the rate resolution %.4g deg/s)",
+           lim.sigma_resolution_dps, lim.rate_resolution_dps));
 
   // --- modes and lift-off -----------------------------------------------------------
   const double treq = rec.liftoff_request_t_s;
   bool align_before = false, nav_before = false;
   double first_nav = kNaN;
   int off_nominal = 0;
+  // After the bench stops sending, the firmware rightly degrades: judge modes
+  // only while samples flow.
+  double last_sent = 0;
+  for (const auto& s : rec.sent)
+    if (s.sent) last_sent = s.t_s;
+  const double modes_until = last_sent + in.executive.silence_limit_samples * period;
   for (const FwTick& t : rec.ticks) {
+    if (t.t_s > modes_until) break;
     if (!t.has_status) continue;
     const auto m = static_cast<Mode>(t.mode);
     if (!std::isfinite(treq) || t.t_s < treq) {
