@@ -37,6 +37,7 @@ TEST(GyroModel, MeasurementEquationEq4) {
   s.error_model.misalignment_sigma_deg = 0.25;
   s.error_model.bias_sigma_dps = 0.015;
   s.error_model.random_drift_deg_per_sqrt_h = 4.2;
+  s.error_model.drift_time_origin = DriftTimeOrigin::kPowerOn;  // t below is from power-on
   GyroModel m(s, FlightProgram::paper2012());
   m.start_run(7, 3);
   const double t = 100.0;
