@@ -40,5 +40,9 @@ run() {
   run --filter flight-agnostic --runs 200 --seed 1 --liftoff-sigma 1
   run --filter flight-agnostic --runs 200 --seed 1 --step-threshold 25
   run --filter flight-agnostic --runs 200 --seed 1 --step-threshold 49
+  echo ""
+  echo "## Floors (tests/estimation/floor.py)"
+  echo ""
+  /usr/bin/python3 "$(dirname "$0")/floor.py"
 } > "$OUT"
 echo "wrote $OUT"
