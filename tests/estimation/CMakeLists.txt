@@ -16,3 +16,7 @@ if(BINS_BUILD_BENCHMARKS)
   add_executable(bins_bench_filters bench_filters.cpp)
   target_link_libraries(bins_bench_filters PRIVATE bins_estimation benchmark::benchmark bins_warnings)
 endif()
+
+# Instruction counts per step under callgrind (count_instructions.sh).
+add_executable(bins-est-step-count step_count_main.cpp)
+target_link_libraries(bins-est-step-count PRIVATE bins_estimation)
