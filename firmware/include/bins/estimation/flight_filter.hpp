@@ -42,7 +42,22 @@
 // samples, failing -> correlations dropped; any fix counted in
 // counters().covariance_repairs.
 // Costs: no heap, no exceptions, fixed work per sample (detection adds one
-// bounded 80-sample scan).
+// bounded 80-sample scan); x86-64 -O3, callgrind: 1340 instructions per
+// flight step, 2169 agnostic (tests/estimation/count_instructions.sh).
+//
+// Defaults (FlightFilterParams, measured in tests/estimation/RESULTS.md):
+//   rate_process_noise_dps2 = paper qe, stage_step_* = 0: the filter takes the
+//     program (and, for the agnostic, each detected step) as exact up to the
+//     paper's process noise. On the paper's truth that is right (NEES in the
+//     band) and the rate error is ~1e-4 deg/s: the program then is the
+//     reference. On a vehicle that deviates from its program, set
+//     rate_process_noise_dps2 / stage_step_sigma_dps to the real dispersion:
+//     e.g. stage_step_sigma_dps = 0.02 re-learns the absolute rate from the
+//     gyro at each event (p99 ~0.02 deg/s, the "floor" regime).
+//   update_bias_in_flight = false: b, d consider states after lift-off.
+//   agnostic: liftoff_rate_sigma_dps = 0 (the GLR finds the lift-off step on
+//     the axes that have one), step_threshold = 36 (false alarms ~0 in 200
+//     flights; 25 gives 25 false steps).
 #include <array>
 #include <cstdint>
 
