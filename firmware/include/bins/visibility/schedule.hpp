@@ -49,6 +49,7 @@ class WindowList {
  public:
   bool push(const Window& w);
   void clear() { n_ = 0; overflow_ = false; }
+  void truncate(std::size_t n) { if (n < n_) n_ = n; }
   void sort();  // by aos, then sat, then station
   std::size_t size() const { return n_; }
   bool overflow() const { return overflow_; }
@@ -96,13 +97,19 @@ class Scheduler {
   // search pairs one at a time. prepare_fast costs no propagation.
   ScheduleStatus prepare_fast(double start_s, double stop_s);
   ScheduleStatus fast_pair(std::size_t sat, std::size_t station, WindowList& out);
+  // Only [lo, hi] (inside the prepared span); windows crossing lo or hi are
+  // clipped there and flagged (the caller merges adjacent slices).
+  ScheduleStatus fast_pair(std::size_t sat, std::size_t station, WindowList& out, double lo, double hi);
+  double span_start() const { return start_; }
+  double span_stop() const { return stop_; }
 
   const ScheduleCounters& counters() const { return counters_; }
   void reset_counters() { counters_ = {}; }
   const ScheduleFault& fault() const { return fault_; }
 
   struct Sample {
-    double t = 0, el = 0, lam = 0;
+    double t = 0, el = 0, lam = 0, eld = 0;  // eld: d(el)/dt, rad/s
+    double du = 0;  // in-plane angle station-projection -> satellite, [0, 2pi)
   };
   struct Bounds {  // per satellite
     double r_min_km = 0, r_max_km = 0, omega_max = 0, h_near_s = 0, out_of_plane_rad = 0;
@@ -111,7 +118,7 @@ class Scheduler {
  private:
   struct Tracker;
   bool eval(std::size_t sat, std::size_t st, double t, Sample& s);
-  bool eval_state(std::size_t sat, double t, Vec3d& ecef, Vec3d& r, Vec3d& v);
+  bool eval_state(std::size_t sat, double t, Vec3d& ecef, Vec3d& ve, Vec3d& r, Vec3d& v);
   double lambda_limit(std::size_t sat, std::size_t st) const;
   ScheduleStatus plane_intervals(std::size_t fam, std::size_t st, double a, double b);
   void plane_normal_ecef(std::size_t sat, double t, Vec3d& h) const;
