@@ -119,6 +119,7 @@ void load_sim_section(TableReader& root, Params& p) {
     m.number("noise_sigma_dps", e.noise_sigma_dps, 0.0, 100.0);
     m.number("truth_process_noise_dps2", e.truth_process_noise_dps2, 0.0, 1.0);
     m.boolean("truncate_at_3sigma", e.truncate_at_3sigma);
+    m.number("stage_rate_dispersion_dps", e.stage_rate_dispersion_dps, 0.0, 10.0);
     m.finish();
   }
   t.finish();

@@ -54,6 +54,15 @@ void GyroModel::start_run(std::uint64_t seed, std::uint32_t run) {
   for (int i = 0; i < 3; ++i) bias_dps_[i] = draw(rng_, e.bias_sigma_dps, tr);
   for (int i = 0; i < 3; ++i) drift_[i] = draw(rng_, drift_sigma, tr);
   walk_dps_.setZero();
+  for (Vec3& d : dispersion_dps_) d.setZero();
+  if (e.stage_rate_dispersion_dps > 0.0) {
+    std::seed_seq dseq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), run,
+                       0x44495350u};
+    std::mt19937_64 drng(dseq);
+    for (Vec3& d : dispersion_dps_) {
+      for (int i = 0; i < 3; ++i) d[i] = draw(drng, e.stage_rate_dispersion_dps, tr);
+    }
+  }
   last_t_s_ = -1.0;
 }
 
@@ -67,7 +76,9 @@ GyroTruthSample GyroModel::sample(double t_s) {
     const double q = std::sqrt(e.truth_process_noise_dps2);
     for (int i = 0; i < 3; ++i) walk_dps_[i] += draw(rng_, q, e.truncate_at_3sigma);
   }
-  s.truth_dps = in_flight ? Vec3(program_.nominal_rate_dps(s.flight_time_s) + walk_dps_)
+  const int stage = program_.stage_at(s.flight_time_s);
+  s.truth_dps = in_flight ? Vec3(program_.nominal_rate_dps(s.flight_time_s) + walk_dps_ +
+                                 (stage >= 0 ? dispersion_dps_[static_cast<std::size_t>(stage)] : Vec3::Zero()))
                           : sim_.earth_rate_dps;
 
   double t_drift = t_s;

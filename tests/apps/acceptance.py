@@ -28,6 +28,9 @@ def check(name, value, limit, ok):
     print(f"{'PASS' if ok else 'FAIL'}: {name}: {value} (limit {limit})")
 
 
+SRC = Path(__file__).resolve().parents[2]
+
+
 def run(tag, *args):
     out = work / tag
     cmd = [sim, "--profile", "paper2012", "--runs", str(runs), "--seed", "1", "--no-plot",
@@ -96,6 +99,29 @@ check("0.5 s dropout: DEGRADED within the configured silence limit (s after drop
       round(max(deg), 3), round(limit, 3), all(not math.isnan(x) and x <= limit for x in deg))
 check("0.5 s dropout: NAVIGATE again within 1 s of data returning", round(max(rec), 3), 1.0,
       all(not math.isnan(x) and x <= 1.0 for x in rec))
+
+# Robustness (not in the paper: its truth flies the program exactly). Stage
+# rates dispersed by 0.02 deg/s (1 sigma) around the program: the robust
+# profile must stay honest; the default's figures are reported.
+disp = work / "dispersion.toml"
+disp.write_text("[sim.error_model]\nstage_rate_dispersion_dps = 0.02\n")
+robust_disp = work / "robust-dispersion.toml"
+robust_disp.write_text((SRC / "firmware/config/flight-robust.toml").read_text() +
+                       "\n[sim.error_model]\nstage_rate_dispersion_dps = 0.02\n")
+for tag, cfg in (("robust-clean", SRC / "firmware/config/flight-robust.toml"), ("robust-dispersed", robust_disp)):
+    r = run(tag, "--filter", "flight", "--config", str(cfg))
+    lo, hi = r["nees"]["band95"]
+    m = r["nees"]["mean"]
+    check(f"robustness: flight-robust.toml, {tag}: NEES mean inside the 95% band", round(m, 3),
+          f"[{lo:.3f}, {hi:.3f}]", lo <= m <= hi)
+    print(f"INFO: flight-robust.toml {tag}: settled max/p99 per stage " +
+          " ".join(f"{worst(st, 'settled_max_abs_error_dps'):.4f}/{worst(st, 'settled_p99_abs_error_dps'):.4f}"
+                   for st in r["stages"]))
+dd = run("default-dispersed", "--filter", "flight", "--config", str(disp))
+print(f"INFO: default flight tuning with 0.02 deg/s stage dispersions: NEES mean {dd['nees']['mean']:.4g} "
+      f"(band {dd['nees']['band95'][0]:.3f}..{dd['nees']['band95'][1]:.3f}), settled p99 per stage " +
+      " ".join(f"{worst(st, 'settled_p99_abs_error_dps'):.4f}" for st in dd["stages"]) +
+      " -- the default trusts the program as the paper's qe does; see firmware/config/flight-robust.toml")
 
 (work / "acceptance.json").write_text(json.dumps({"runs": runs, "checks": checks}, indent=1))
 nf = sum(not c["pass"] for c in checks)

@@ -97,3 +97,23 @@ TEST(GyroModel, SameSeedSameBitsDifferentRunDifferentDraws) {
 
 }  // namespace
 }  // namespace bins::sim
+
+namespace bins::sim {
+namespace {
+TEST(GyroModel, StageDispersionMovesTheTruthOffTheProgramOnly) {
+  SimParams s;
+  GyroModel a(s, FlightProgram::paper2012());
+  s.error_model.stage_rate_dispersion_dps = 0.05;
+  GyroModel b(s, FlightProgram::paper2012());
+  a.start_run(3, 4);
+  b.start_run(3, 4);
+  EXPECT_EQ(a.bias_dps(), b.bias_dps()) << "own stream: the other draws are unchanged";
+  const GyroTruthSample ga = a.sample(60.0 + 50.0), gb = b.sample(60.0 + 50.0);
+  EXPECT_LT((gb.truth_dps - ga.truth_dps - b.stage_dispersion_dps(0)).norm(), 1e-15);
+  EXPECT_GT(b.stage_dispersion_dps(0).norm(), 0.0);
+  EXPECT_NE(b.stage_dispersion_dps(0), b.stage_dispersion_dps(1));
+  EXPECT_NEAR(a.sample(60.0 + 200.0).truth_dps.z(), -0.11, 1e-5) << "no dispersion: the paper's truth";
+  EXPECT_NEAR(b.sample(60.0 + 200.0).truth_dps.z(), -0.11 + b.stage_dispersion_dps(1).z(), 1e-5);
+}
+}  // namespace
+}  // namespace bins::sim

@@ -86,6 +86,11 @@ struct SimErrorModelParams {
   double noise_sigma_dps = 0.2;               // r, white, per sample
   double truth_process_noise_dps2 = 0.36e-13; // q of the truth random walk
   bool truncate_at_3sigma = true;             // paper: "normally distributed within +-3 sigma"
+  // Not in the paper (whose truth flies the program exactly): each run draws,
+  // per stage and axis, a constant offset of the true rate from the nominal
+  // program, 1-sigma. 0 = the paper's truth. Drawn from its own stream, so
+  // the other draws are the same bits whatever its value.
+  double stage_rate_dispersion_dps = 0.0;
 };
 
 }  // namespace bins

@@ -6,6 +6,7 @@
 // sample() is called once per sample, in time order. Deterministic: the same
 // (seed, run) gives the same bits on every platform with IEEE doubles.
 // No heap after construction.
+#include <array>
 #include <cstdint>
 #include <random>
 
@@ -36,6 +37,7 @@ class GyroModel {
   const Mat3& h0() const { return h0_; }
   const Vec3& bias_dps() const { return bias_dps_; }
   const Vec3& drift_deg_per_sqrt_s() const { return drift_; }
+  const Vec3& stage_dispersion_dps(std::size_t stage) const { return dispersion_dps_[stage]; }
 
  private:
   SimParams sim_;
@@ -45,6 +47,7 @@ class GyroModel {
   Vec3 bias_dps_ = Vec3::Zero();
   Vec3 drift_ = Vec3::Zero();
   Vec3 walk_dps_ = Vec3::Zero();
+  std::array<Vec3, FlightProgram::kMaxStages> dispersion_dps_{};  // per stage, true - nominal
   double last_t_s_ = -1.0;
 };
 
