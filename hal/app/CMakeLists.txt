@@ -4,7 +4,11 @@
 add_executable(bins-fw bins_fw.cpp)
 target_include_directories(bins-fw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bins-fw PRIVATE bins_executive bins_filter_bank bins_config bins_protocol
-  bins_hal_linux_can bins_sim_can bins_sim_hal bins_cli11 bins_warnings)
+  bins_hal_linux_can bins_sim_can bins_sim_hal bins_cli11 bins_warnings bins_sd_notify)
+if(TARGET bins_hal_linux_gpio)
+  target_link_libraries(bins-fw PRIVATE bins_hal_linux_gpio)
+  target_compile_definitions(bins-fw PRIVATE BINS_HAVE_GPIOD=1)
+endif()
 install(TARGETS bins-fw RUNTIME DESTINATION bin)
 
 if(BINS_BUILD_SIM)

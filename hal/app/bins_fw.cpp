@@ -25,6 +25,10 @@
 #include "bins/sim/sim_can.hpp"
 #include "phase_lock.hpp"
 #include "posix_clock.hpp"
+#include "sd_notify.hpp"
+#ifdef BINS_HAVE_GPIOD
+#include "gpio_discrete.hpp"
+#endif
 #include "socketcan_iface.hpp"
 
 using namespace bins;
@@ -188,6 +192,24 @@ int main(int argc, char** argv) {
   w.filter = &bank.get(params.filter.kind);
   w.commands = &gyro.commands();
   w.warnings = &warnings;
+#ifdef BINS_HAVE_GPIOD
+  hal_linux::GpiodDiscrete gpio;  // lift-off discrete in, flags/heartbeat out
+  if (params.gpio.enabled) {
+    std::string gerr;
+    if (!gpio.open(params.gpio, clock, gerr)) {
+      std::cerr << "bins-fw: " << gerr << "\n";
+      return 1;
+    }
+    w.discretes = &gpio;
+    std::fprintf(stderr, "bins-fw: gpio %s: %u output line(s), lift-off input %s\n", params.gpio.chip.c_str(),
+                 params.gpio.num_outputs, params.gpio.liftoff_enabled ? "yes" : "no");
+  }
+#else
+  if (params.gpio.enabled) {
+    std::cerr << "bins-fw: [gpio] enabled but this build has no libgpiod backend\n";
+    return 1;
+  }
+#endif
   Executive ex(params.executive, w);
   if (ex.start() != ExecStatus::kOk) {
     std::cerr << "bins-fw: executive failed to start (bad parameters)\n";
@@ -195,6 +217,14 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<InProcessSensor> sensor;
   if (sensor_port != nullptr) sensor = std::make_unique<InProcessSensor>(params, *sensor_port, ex.start_ns());
+
+  // systemd: READY once the loop is about to run, WATCHDOG=1 from the loop
+  // (a stuck loop stops feeding it), STOPPING on exit. Disabled outside systemd.
+  hal::linux_backend::SdNotifier sd;
+  if (sd.init(true) != hal::Status::kOk) {
+    std::fprintf(stderr, "bins-fw: warning: sd_notify unavailable (NOTIFY_SOCKET/WATCHDOG_USEC malformed or socket failed)\n");
+  }
+  sd.ready();
 
   struct sigaction sa {};
   sa.sa_handler = on_signal;  // no SA_RESTART: the sleep is retried to its deadline
@@ -223,6 +253,7 @@ int main(int argc, char** argv) {
       }
     }
     ex.run_cycle();
+    sd.watchdog_tick(clock.now());
     const hal::EstimateMessage& m = ex.last_published();
     if (phase_lock && m.has_sample && m.t_ns > deadline - period_ns) {
       ex.shift_phase(lock.update(deadline, m.t_ns));
@@ -232,6 +263,7 @@ int main(int argc, char** argv) {
       print_counters("stats", ex, gyro, out, sock ? sock->counters() : no_can);
     }
   }
+  sd.stopping();
   print_counters("final", ex, gyro, out, sock ? sock->counters() : no_can);
   return 0;
 }

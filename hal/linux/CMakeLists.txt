@@ -15,11 +15,11 @@ pkg_check_modules(GPIOD IMPORTED_TARGET libgpiod>=1.6)
 if(GPIOD_FOUND)
   add_library(bins_hal_linux_gpio STATIC gpio_discrete.cpp)
   target_include_directories(bins_hal_linux_gpio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(bins_hal_linux_gpio PUBLIC bins_hal_api PkgConfig::GPIOD
+  target_link_libraries(bins_hal_linux_gpio PUBLIC bins_hal_api PkgConfig::GPIOD bins_config
     PRIVATE bins_strict bins_fw_flight_path)
-  # [gpio] config section loader (init only), for the lead's config hook.
-  add_library(bins_hal_gpio_config STATIC gpio_config.cpp)
-  target_link_libraries(bins_hal_gpio_config PUBLIC bins_hal_linux_gpio bins_config PRIVATE bins_strict)
+  # [gpio] config section loader: part of bins_config (firmware/config/load_gpio.cpp).
+  add_library(bins_hal_gpio_config INTERFACE)
+  target_link_libraries(bins_hal_gpio_config INTERFACE bins_hal_linux_gpio bins_config)
 else()
   message(WARNING "libgpiod >= 1.6 not found: the GPIO backend is not built")
 endif()

@@ -1,17 +1,5 @@
 #pragma once
-// [gpio] config section for the libgpiod backend (init only; allocates).
-// Keys: enabled, chip, debounce_ms, liftoff_offset (absent: no lift-off
-// input), liftoff_active_low, [[gpio.output]] {bit, offset, active_low};
-// `bit` is 0..31 (visibility flag n) or the name "heartbeat" / "navigate" /
-// "healthy" given as `signal` instead of `bit`.
+// [gpio] section loader: declared with the data in bins/hal/gpio_params.hpp
+// (implemented by the config module, firmware/config/load_gpio.cpp).
+#include "bins/hal/gpio_params.hpp"
 #include "gpio_discrete.hpp"
-
-namespace bins::config {
-class TableReader;
-}
-
-namespace bins::hal_linux {
-
-void load_gpio_section(bins::config::TableReader& root, GpioParams& p);
-
-}  // namespace bins::hal_linux

@@ -21,32 +21,13 @@
 
 #include "bins/hal/clock.hpp"
 #include "bins/hal/discrete_io.hpp"
+#include "bins/hal/gpio_params.hpp"
 #include "gpio_debounce.hpp"
 
 struct gpiod_chip;
 struct gpiod_line;
 
 namespace bins::hal_linux {
-
-struct GpioOutputLine {
-  std::uint32_t bit = 0;     // bit of the DiscreteIo output word (0..34)
-  std::uint32_t offset = 0;  // line offset on the chip
-  bool active_low = false;
-};
-
-struct GpioParams {
-  bool enabled = false;
-  std::string chip = "gpiochip0";  // name, path (/dev/gpiochipN), label or number
-  std::array<GpioOutputLine, 16> outputs{};
-  std::uint32_t num_outputs = 0;
-  bool liftoff_enabled = false;
-  std::uint32_t liftoff_offset = 0;
-  bool liftoff_active_low = true;  // umbilical pulls the line to ground
-  double debounce_ms = 10.0;
-};
-
-// Validates bits (<= 34, no duplicate bit or offset). Empty string when fine.
-std::string validate(const GpioParams& p);
 
 class GpiodDiscrete final : public hal::DiscreteIo {
  public:

@@ -9,6 +9,7 @@
 #include "bins/core/types.hpp"
 #include "bins/estimation/filter_params.hpp"
 #include "bins/estimation/flight_program.hpp"
+#include "bins/hal/gpio_params.hpp"
 #include "bins/protocol/can_params.hpp"
 #include "bins/visibility/flag_source.hpp"
 
@@ -47,6 +48,7 @@ struct Params {
   protocol::CanParams can{};            // [can] (protocol/can_params.hpp)
   protocol::RuntimeParams runtime{};    // [runtime] (protocol/can_params.hpp)
   visibility::VisibilityParams visibility{};  // [visibility] (visibility/flag_source.hpp)
+  hal_linux::GpioParams gpio{};         // [gpio] (hal/gpio_params.hpp; used by bins-fw's libgpiod backend)
 };
 
 }  // namespace bins

@@ -1,8 +1,27 @@
-#include "gpio_config.hpp"
+#include "bins/hal/gpio_params.hpp"
+
+#include <string>
 
 #include "bins/config/table_reader.hpp"
 
 namespace bins::hal_linux {
+
+std::string validate(const GpioParams& p) {
+  if (p.num_outputs > p.outputs.size()) return "gpio: more than 16 output lines";
+  for (std::uint32_t i = 0; i < p.num_outputs; ++i) {
+    const GpioOutputLine& a = p.outputs[i];
+    if (a.bit > hal::kOutHealthy) return "gpio: output bit " + std::to_string(a.bit) + " out of range 0..34";
+    for (std::uint32_t j = 0; j < i; ++j) {
+      if (p.outputs[j].bit == a.bit) return "gpio: output bit " + std::to_string(a.bit) + " mapped twice";
+      if (p.outputs[j].offset == a.offset) return "gpio: offset " + std::to_string(a.offset) + " used twice";
+    }
+    if (p.liftoff_enabled && a.offset == p.liftoff_offset)
+      return "gpio: offset " + std::to_string(a.offset) + " is both an output and the lift-off input";
+  }
+  if (!(p.debounce_ms >= 0.0 && p.debounce_ms <= 1000.0)) return "gpio: debounce_ms outside [0, 1000]";
+  return {};
+}
+
 
 void load_gpio_section(bins::config::TableReader& root, GpioParams& out) {
   if (!root.has("gpio")) return;
