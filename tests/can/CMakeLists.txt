@@ -22,3 +22,20 @@ foreach(scenario nominal faults flood updown)
             ${CMAKE_CURRENT_BINARY_DIR}/e2e ${PROJECT_SOURCE_DIR} $<TARGET_FILE:bins-replay>)
   set_tests_properties(vcan.e2e_${scenario} PROPERTIES LABELS "vcan" TIMEOUT 240 RUN_SERIAL TRUE)
 endforeach()
+
+add_executable(phase_lock_tests phase_lock_test.cpp)
+target_include_directories(phase_lock_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/app)
+target_link_libraries(phase_lock_tests PRIVATE bins_test_main)
+gtest_discover_tests(phase_lock_tests PROPERTIES LABELS "unit;can")
+
+# bins-fw on the in-process sim bus (host, no kernel CAN): --once N and a bad config.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fw_sim.toml "[can]\nbackend = \"sim\"\n[sim]\npad_s = 0.4\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fw_bad.toml "[can]\ngyro_id = 4096\n")
+add_test(NAME can.bins_fw_sim_once COMMAND bins-fw --config ${CMAKE_CURRENT_BINARY_DIR}/fw_sim.toml --once 25)
+set_tests_properties(can.bins_fw_sim_once PROPERTIES LABELS "unit;can"
+  PASS_REGULAR_EXPRESSION "final ticks=25 mode=NAVIGATE samples=2[45] accepted=2[345] .* commands=1 .*published=25 ")
+add_test(NAME can.bins_fw_bad_config COMMAND bins-fw --config ${CMAKE_CURRENT_BINARY_DIR}/fw_bad.toml)
+set_tests_properties(can.bins_fw_bad_config PROPERTIES LABELS "unit;can" WILL_FAIL TRUE)
+add_test(NAME can.bins_fw_bad_config_message COMMAND bins-fw --config ${CMAKE_CURRENT_BINARY_DIR}/fw_bad.toml)
+set_tests_properties(can.bins_fw_bad_config_message PROPERTIES LABELS "unit;can"
+  PASS_REGULAR_EXPRESSION "can.gyro_id.*out of range")

@@ -16,7 +16,10 @@ interface = "vcan0"
 [runtime]
 stats_interval_s = 5.0
 TOML
-candump -l any & CD=$!
+# Kernel-side filters: only the protocol's frames are logged, so a flood does
+# not make candump itself (a system call per frame in UML) eat the guest's CPU.
+candump -l any,100:7FF,210:7FC,300:7FF & CD=$!
+read -r TX0 </sys/class/net/vcan0/statistics/tx_packets
 nap 0.3
 "$B/bins-fw" --config fw.toml 2>fw.err & FW=$!
 nap 0.5
@@ -36,6 +39,7 @@ case "$S" in
   *) echo "unknown scenario $S" >&2; exit 2 ;;
 esac
 echo $? >sim.rc
+read -r TX1 </sys/class/net/vcan0/statistics/tx_packets 2>/dev/null && echo "$TX0 $TX1" >vcan0_tx_packets.txt
 nap 0.3
 kill -TERM $FW; wait $FW; echo $? >fw.rc
 kill -INT $CD; wait $CD 2>/dev/null
