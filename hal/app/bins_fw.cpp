@@ -11,6 +11,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 #include <iostream>
 #include <memory>
@@ -218,8 +219,11 @@ int main(int argc, char** argv) {
     if (phase_lock && wait_ns > 0) {
       // Capture window: the sample may be a little late for the locked deadline.
       const hal::MonoNs until = deadline + wait_ns;
-      while (!gyro.sample_ready() && clock.now() < until && g_stop == 0) {
-        clock.sleep_until(clock.now() + poll_step_ns);
+      // One blocking wait on the socket (woken by the frame itself) instead of
+      // timer polling: the sample is processed ~one wake-up after it arrives.
+      for (int i = 0; i < 8 && !gyro.sample_ready() && clock.now() < until && g_stop == 0; ++i) {
+        if (sock) sock->wait_readable(until);
+        else clock.sleep_until(std::min(until, clock.now() + poll_step_ns));
       }
     }
     ex.run_cycle();

@@ -4,6 +4,7 @@
 #include <linux/can/error.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
+#include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <sys/time.h>
@@ -252,6 +253,20 @@ hal::Status SocketCanIface::receive(hal::CanFrame& out) {
     return hal::Status::kOk;
   }
   return hal::Status::kEmpty;  // skip bound reached; the rest waits for the next call
+}
+
+bool SocketCanIface::wait_readable(hal::MonoNs until_ns) {
+  const std::int64_t left = until_ns - clock_.now();
+  if (left <= 0) return false;
+  if (fd_ < 0 || down_) {
+    clock_.sleep_until(until_ns);
+    return false;
+  }
+  pollfd p{fd_, POLLIN, 0};
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(left / kNs);
+  ts.tv_nsec = static_cast<long>(left % kNs);
+  return ::ppoll(&p, 1, &ts, nullptr) > 0 && (p.revents & POLLIN) != 0;
 }
 
 hal::Status SocketCanIface::send(const hal::CanFrame& frame) {

@@ -66,6 +66,13 @@ class SocketCanIface final : public hal::CanIface {
   hal::Status send(const hal::CanFrame& frame) override;
   const hal::CanCounters& counters() const override { return c_; }
 
+  // BLOCKING, not part of hal::CanIface: waits until a frame can be read or
+  // the monotonic deadline `until_ns` passes (ppoll; EINTR returns early).
+  // For the application's phase-lock capture window only, which would
+  // otherwise sleep; never called by the protocol layer or the executive.
+  // Returns true when the socket is readable.
+  bool wait_readable(hal::MonoNs until_ns);
+
   bool is_open() const { return fd_ >= 0; }
   bool kernel_filter() const { return kernel_filter_; }
   bool error_frames_enabled() const { return err_filter_; }

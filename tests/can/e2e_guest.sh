@@ -28,7 +28,10 @@ case "$S" in
   nominal) "${SIM[@]}" --pad-s 20 --duration-s 40 2>sim.err ;;
   faults)  "${SIM[@]}" --pad-s 8 --duration-s 26 \
              --faults crc:0.02,dlc:0.02,gap:0.02,dup:0.02,nan:0.02,sat:0.02,silence:16+1 2>sim.err ;;
-  flood)   "${SIM[@]}" --pad-s 4 --duration-s 13 --faults flood:6+5@4000 2>sim.err ;;
+  flood)   # cyclictest beside the flood (from 5.5 s to 11.5 s): the platform's own floor
+           ( sleep 5.5; cyclictest -m -i 40000 -l 150 -q >cyclictest.txt 2>&1 ) & CT=$!
+           "${SIM[@]}" --pad-s 4 --duration-s 13 --faults flood:6+5@4000 2>sim.err
+           st=$?; wait $CT; (exit $st) ;;
   updown)  "${SIM[@]}" --pad-s 4 --duration-s 20 2>sim.err & SP=$!
            nap 7;  ip link set vcan0 down; echo "down $(date +%s.%N)" >events.txt
            nap 1.5; ip link set vcan0 up;  echo "up $(date +%s.%N)" >>events.txt
@@ -39,10 +42,10 @@ case "$S" in
   *) echo "unknown scenario $S" >&2; exit 2 ;;
 esac
 echo $? >sim.rc
-read -r TX1 </sys/class/net/vcan0/statistics/tx_packets 2>/dev/null && echo "$TX0 $TX1" >vcan0_tx_packets.txt
 nap 0.3
 kill -TERM $FW; wait $FW; echo $? >fw.rc
 kill -INT $CD; wait $CD 2>/dev/null
+read -r TX1 </sys/class/net/vcan0/statistics/tx_packets 2>/dev/null && echo "$TX0 $TX1" >vcan0_tx_packets.txt
 mv candump-*.log run.log
 if [ "$S" = nominal ]; then cyclictest -m -i 40000 -l 250 -q >cyclictest.txt 2>&1; fi
 exit 0

@@ -44,8 +44,9 @@ struct CanParams {
 //   rt_priority = 0            # 1..99: SCHED_FIFO priority; 0: normal scheduling
 //   lock_memory = false        # mlockall(MCL_CURRENT | MCL_FUTURE)
 //   phase_lock = true          # lock the tick phase to the arriving samples
-//   phase_margin_s = 0.0005    # deadline = predicted arrival + margin
-//   sample_wait_s = 0.008      # after the deadline, wait up to this for the sample
+//   phase_margin_s = -0.001    # deadline = predicted arrival + margin (-0.01..0.02);
+//                              # negative: wake early and wait on the socket
+//   sample_wait_s = 0.010      # after the deadline, wait up to this for the sample
 //   phase_gain = 0.3           # fraction of the phase error corrected per sample
 //   stats_interval_s = 0.0     # >0: a counters line on stderr every interval
 // Failing to get SCHED_FIFO or mlockall is a warning, not an error.
@@ -53,8 +54,8 @@ struct RuntimeParams {
   std::uint32_t rt_priority = 0;
   bool lock_memory = false;
   bool phase_lock = true;
-  double phase_margin_s = 0.0005;
-  double sample_wait_s = 0.008;
+  double phase_margin_s = -0.001;
+  double sample_wait_s = 0.010;
   double phase_gain = 0.3;
   double stats_interval_s = 0.0;
 };
