@@ -25,11 +25,14 @@ nap 0.3
 nap 0.5
 SIM=("$B/bins-gyro-sim" --iface vcan0 --profile paper2012 --seed 1 --truth-out truth.csv)
 case "$S" in
-  nominal) "${SIM[@]}" --pad-s 20 --duration-s 40 2>sim.err ;;
+  nominal) # cyclictest beside the run (same 40 s): the platform's floor for the checks
+           cyclictest -m -i 40000 -l 1000 -q >cyclictest_during.txt 2>&1 & CT=$!
+           "${SIM[@]}" --pad-s 20 --duration-s 40 2>sim.err
+           st=$?; wait $CT; (exit $st) ;;
   faults)  "${SIM[@]}" --pad-s 8 --duration-s 26 \
              --faults crc:0.02,dlc:0.02,gap:0.02,dup:0.02,nan:0.02,sat:0.02,silence:16+1 2>sim.err ;;
   flood)   # cyclictest beside the flood (from 5.5 s to 11.5 s): the platform's own floor
-           ( sleep 5.5; cyclictest -m -i 40000 -l 150 -q >cyclictest.txt 2>&1 ) & CT=$!
+           cyclictest -m -i 40000 -l 325 -q >cyclictest_during.txt 2>&1 & CT=$!
            "${SIM[@]}" --pad-s 4 --duration-s 13 --faults flood:6+5@4000 2>sim.err
            st=$?; wait $CT; (exit $st) ;;
   updown)  "${SIM[@]}" --pad-s 4 --duration-s 20 2>sim.err & SP=$!

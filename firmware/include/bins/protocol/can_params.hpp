@@ -46,7 +46,7 @@ struct CanParams {
 //   phase_lock = true          # lock the tick phase to the arriving samples
 //   phase_margin_s = -0.001    # deadline = predicted arrival + margin (-0.01..0.02);
 //                              # negative: wake early and wait on the socket
-//   sample_wait_s = 0.010      # after the deadline, wait up to this for the sample
+//   sample_wait_s = 0.015      # after the deadline, wait up to this for the sample
 //   phase_gain = 0.3           # fraction of the phase error corrected per sample
 //   stats_interval_s = 0.0     # >0: a counters line on stderr every interval
 // Failing to get SCHED_FIFO or mlockall is a warning, not an error.
@@ -55,7 +55,7 @@ struct RuntimeParams {
   bool lock_memory = false;
   bool phase_lock = true;
   double phase_margin_s = -0.001;
-  double sample_wait_s = 0.010;
+  double sample_wait_s = 0.015;
   double phase_gain = 0.3;
   double stats_interval_s = 0.0;
 };
