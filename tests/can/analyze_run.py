@@ -268,6 +268,14 @@ def main():
                 'no slip caused by the flood beyond what cyclictest shows (slips %s, cyclictest max %s us)' % (fw['slips'], ct_max))
         if lat: print('INFO latency max %.3f ms during the flood' % (max(lat) * 1e3))
 
+    if a.scenario == 'qemu':
+        err = open(a.out + '/fw.err').read()
+        c.check('kernel filter no (user space)' in err, 'qemu-user refused CAN_RAW_FILTER: user-space filter in use')
+        c.check('timestamps us' in err or 'timestamps clock' in err, 'qemu-user refused SO_TIMESTAMPNS: fallback timestamps in use')
+        c.check(int(fw['samples']) == int(sim['sent']), 'every gyro sample processed (%s of %s)' % (fw['samples'], sim['sent']))
+        c.check(int(fw['commands']) == 1, 'lift-off command received')
+        c.check(any(k['status']['Mode'] == 2 for k in complete), 'NAVIGATE reached')
+
     if a.scenario == 'updown':
         ev = dict(l.split() for l in open(a.out + '/events.txt'))
         add = float(ev['add'])

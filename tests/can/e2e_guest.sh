@@ -2,7 +2,7 @@
 # Runs inside UML (toolchain/uml/uml-run.sh): bins-fw + bins-gyro-sim on
 # vcan0, everything on the bus recorded with `candump -l any`.
 #   e2e_guest.sh SCENARIO BIN_DIR OUT_DIR
-# Scenarios: nominal (+ cyclictest in the same session), faults, flood, updown.
+# Scenarios: nominal (+ cyclictest in the same session), faults, flood, updown, qemu.
 # Leaves run.log, truth.csv, fw.err, sim.err, fw.rc (and cyclictest.txt) in OUT_DIR.
 set -u
 S=$1 B=$2 O=$3
@@ -21,7 +21,9 @@ TOML
 candump -l any,100:7FF,210:7FC,300:7FF & CD=$!
 read -r TX0 </sys/class/net/vcan0/statistics/tx_packets
 nap 0.3
-"$B/bins-fw" --config fw.toml 2>fw.err & FW=$!
+# E2E_FW_PREFIX / E2E_FW_BIN: run another build of bins-fw (qemu scenario:
+# the aarch64 build under qemu-user, which refuses every CAN_RAW option).
+${E2E_FW_PREFIX:-} "${E2E_FW_BIN:-$B/bins-fw}" --config fw.toml 2>fw.err & FW=$!
 nap 0.5
 SIM=("$B/bins-gyro-sim" --iface vcan0 --profile paper2012 --seed 1 --truth-out truth.csv)
 case "$S" in
@@ -31,6 +33,7 @@ case "$S" in
            st=$?; wait $CT; (exit $st) ;;
   faults)  "${SIM[@]}" --pad-s 8 --duration-s 26 \
              --faults crc:0.02,dlc:0.02,gap:0.02,dup:0.02,nan:0.02,sat:0.02,silence:16+1 2>sim.err ;;
+  qemu)    "${SIM[@]}" --pad-s 4 --duration-s 14 2>sim.err ;;
   flood)   # cyclictest beside the flood (from 5.5 s to 11.5 s): the platform's own floor
            cyclictest -m -i 40000 -l 325 -q >cyclictest_during.txt 2>&1 & CT=$!
            "${SIM[@]}" --pad-s 4 --duration-s 13 --faults flood:6+5@4000 2>sim.err

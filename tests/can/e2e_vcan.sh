@@ -6,6 +6,11 @@ set -u
 S=$1 B=$2 R=$3 SRC=$4 REPLAY=$5
 O=$R/$S
 rm -rf "$O"; mkdir -p "$O"
+if [ "$S" = qemu ]; then
+  # aarch64 bins-fw of the cross build (tests/cross) under qemu-user inside UML
+  export E2E_FW_PREFIX="qemu-aarch64 -L /usr/aarch64-linux-gnu" E2E_FW_BIN=${6:?aarch64 bins-fw path}
+  [ -x "$E2E_FW_BIN" ] || { echo "e2e_vcan: $E2E_FW_BIN missing (cross build not run?)"; exit 1; }
+fi
 UML_TIMEOUT=${UML_TIMEOUT:-120} bash "$SRC/toolchain/uml/uml-run.sh" bash "$SRC/tests/can/e2e_guest.sh" "$S" "$B" "$O" </dev/null
 rc=$?
 [ $rc = 0 ] || { echo "e2e_vcan: UML run failed (rc $rc)"; exit 1; }
