@@ -3,7 +3,7 @@
 # lives in sim_hal/app, it is defined here because it needs the Linux HAL).
 add_executable(bins-fw bins_fw.cpp)
 target_include_directories(bins-fw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(bins-fw PRIVATE bins_executive bins_filter_bank bins_config bins_protocol
+target_link_libraries(bins-fw PRIVATE bins_executive bins_filter_bank bins_config bins_protocol bins_visibility
   bins_hal_linux_can bins_sim_can bins_sim_hal bins_cli11 bins_warnings)
 install(TARGETS bins-fw RUNTIME DESTINATION bin)
 

@@ -15,6 +15,8 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "bins/config/config_loader.hpp"
 #include "bins/executive/executive.hpp"
@@ -24,6 +26,7 @@
 #include "bins/protocol/codec.hpp"
 #include "bins/sim/gyro_model.hpp"
 #include "bins/sim/sim_can.hpp"
+#include "bins/visibility/flag_source.hpp"
 #include "phase_lock.hpp"
 #include "posix_clock.hpp"
 #include "socketcan_iface.hpp"
@@ -181,8 +184,27 @@ int main(int argc, char** argv) {
     std::cerr << "bins-fw: " << bank.error() << "\n";
     return 2;
   }
+  // Visibility flags ([visibility], enabled = true): schedule built at init.
+  // The object is large (fixed capacity): allocated once, here.
+  std::unique_ptr<visibility::VisibilityFlagSource> flags;
+  if (params.visibility.enabled) {
+    std::vector<std::string> tles;
+    std::string err;
+    if (!visibility::read_tle_files(params.visibility, tles, err)) {
+      std::cerr << "bins-fw: " << err << "\n";
+      return 2;
+    }
+    flags = std::make_unique<visibility::VisibilityFlagSource>();
+    const visibility::InitReport rep = flags->init(params.visibility, tles, clock.utc_now());
+    for (const std::string& m : rep.warnings) std::fprintf(stderr, "bins-fw: warning: visibility: %s\n", m.c_str());
+    if (!rep.ok) {
+      std::cerr << "bins-fw: visibility: " << rep.error << "\n";
+      return 2;
+    }
+  }
   StderrWarnings warnings;
   ExecutiveWiring w;
+  w.flags = flags.get();
   w.clock = &clock;
   w.gyro = &gyro;
   w.output = &out;
