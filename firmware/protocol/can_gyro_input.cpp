@@ -75,6 +75,19 @@ bool CanGyroInput::sample_ready() {
   return gyro_count_ > 0;
 }
 
+bool CanGyroInput::fresh_sample_ready(hal::MonoNs t_min_ns) {
+  auto newest_fresh = [&] {
+    return gyro_count_ > 0 && gyro_ring_[(gyro_head_ + gyro_count_ - 1) % kGyroRing].t_ns >= t_min_ns;
+  };
+  for (std::uint32_t i = 0; i < p_.max_frames_per_poll && !newest_fresh(); ++i) {
+    hal::CanFrame f;
+    if (bus_.receive(f) != hal::Status::kOk) break;
+    handle(f);
+  }
+  sync_bus_counters();
+  return newest_fresh();
+}
+
 hal::Status CanGyroInput::poll(hal::GyroSample& out) {
   const hal::Status st = gyro_count_ > 0 ? hal::Status::kOk : pump(true);
   if (gyro_count_ == 0) return st == hal::Status::kOk ? hal::Status::kEmpty : st;

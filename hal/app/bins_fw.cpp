@@ -243,14 +243,18 @@ int main(int argc, char** argv) {
       const hal::MonoNs until = deadline + wait_ns;
       // One blocking wait on the socket (woken by the frame itself) instead of
       // timer polling: the sample is processed ~one wake-up after it arrives.
-      for (int i = 0; i < 8 && !gyro.sample_ready() && clock.now() < until && g_stop == 0; ++i) {
+      // Only a sample of this period ends the wait: one left over from the
+      // previous period (it missed that window) would otherwise lock the loop
+      // one sample behind.
+      const hal::MonoNs fresh = deadline - period_ns / 2;
+      for (int i = 0; i < 8 && !gyro.fresh_sample_ready(fresh) && clock.now() < until && g_stop == 0; ++i) {
         if (sock) sock->wait_readable(until);
         else clock.sleep_until(std::min(until, clock.now() + poll_step_ns));
       }
     }
     ex.run_cycle();
     const hal::EstimateMessage& m = ex.last_published();
-    if (phase_lock && m.has_sample && m.t_ns > deadline - period_ns) {
+    if (phase_lock && m.has_sample && m.t_ns > deadline - period_ns / 2) {
       ex.shift_phase(lock.update(deadline, m.t_ns));
     }
     if (stats_ns > 0 && clock.now() >= next_stats) {

@@ -15,6 +15,7 @@ backend = "socketcan"
 interface = "vcan0"
 [runtime]
 stats_interval_s = 5.0
+lock_memory = true                   # pre-faults every page: no first-touch stalls in the loop
 TOML
 # Kernel-side filters: only the protocol's frames are logged, so a flood does
 # not make candump itself (a system call per frame in UML) eat the guest's CPU.

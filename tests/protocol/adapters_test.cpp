@@ -281,3 +281,19 @@ TEST(SimCanBus, FullRingDropsAndCounts) {
   big.dlc = 9;
   EXPECT_EQ(r.sensor.send(big), Status::kInvalid);
 }
+
+TEST(CanGyroInput, FreshSampleReadyIgnoresALeftoverSample) {
+  Rig r;
+  pr::CanGyroInput in(r.fw, r.params);
+  r.send_gyro(1);  // stamped 1.000 s: left over
+  EXPECT_TRUE(in.sample_ready());
+  EXPECT_FALSE(in.fresh_sample_ready(1'020'000'000));
+  r.clock.advance(40'000'000);
+  r.send_gyro(2);  // stamped 1.040 s
+  EXPECT_TRUE(in.fresh_sample_ready(1'020'000'000));
+  bins::hal::GyroSample s;
+  ASSERT_EQ(in.poll(s), Status::kOk);
+  EXPECT_EQ(s.seq, 1u);  // both delivered, in order
+  ASSERT_EQ(in.poll(s), Status::kOk);
+  EXPECT_EQ(s.seq, 2u);
+}

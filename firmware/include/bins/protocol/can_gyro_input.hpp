@@ -42,6 +42,10 @@ class CanGyroInput final : public hal::GyroInput {
   // True when a sample is waiting (reads the bus into the ring, bounded like
   // poll(), without handing the sample out). For the phase lock's capture wait.
   bool sample_ready();
+  // True when a sample stamped at or after t_min_ns is waiting (reads the bus,
+  // bounded). The capture wait uses it so a late sample still queued from the
+  // previous period does not end the wait for this period's sample.
+  bool fresh_sample_ready(hal::MonoNs t_min_ns);
   const hal::CommandInputCounters& command_counters() const { return cmd_counters_; }
 
  private:
