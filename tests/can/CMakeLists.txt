@@ -42,13 +42,14 @@ set_tests_properties(can.bins_fw_bad_config_message PROPERTIES LABELS "unit;can"
 
 # The aarch64 build (tests/cross builds it into cross/aarch64-linux-gnu) under
 # qemu-user inside UML: exercises the fallbacks (user-space filter, SO_TIMESTAMP)
-# with a real kernel CAN stack.
+# with a real kernel CAN stack. Label uml-qemu (not vcan): it needs the cross
+# build (fixture), so `ctest -L vcan` stays a few minutes.
 find_program(BINS_QEMU_AARCH64 qemu-aarch64)
 if(NOT CMAKE_CROSSCOMPILING AND BINS_QEMU_AARCH64 AND EXISTS ${PROJECT_SOURCE_DIR}/toolchain/aarch64-linux-gnu.cmake)
   add_test(NAME vcan.e2e_qemu_aarch64
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e_vcan.sh qemu $<TARGET_FILE_DIR:bins-fw>
             ${CMAKE_CURRENT_BINARY_DIR}/e2e ${PROJECT_SOURCE_DIR} $<TARGET_FILE:bins-replay>
             ${CMAKE_BINARY_DIR}/cross/aarch64-linux-gnu/hal/app/bins-fw)
-  set_tests_properties(vcan.e2e_qemu_aarch64 PROPERTIES LABELS "vcan" TIMEOUT 240 RUN_SERIAL TRUE
+  set_tests_properties(vcan.e2e_qemu_aarch64 PROPERTIES LABELS "uml-qemu" TIMEOUT 240 RUN_SERIAL TRUE
     FIXTURES_REQUIRED cross_aarch64-linux-gnu)
 endif()
