@@ -37,6 +37,7 @@ TEST(GyroModel, MeasurementEquationEq4) {
   s.error_model.misalignment_sigma_deg = 0.25;
   s.error_model.bias_sigma_dps = 0.015;
   s.error_model.random_drift_deg_per_sqrt_h = 4.2;
+  s.error_model.drift_time_origin = DriftTimeOrigin::kPowerOn;  // t below is from power-on
   GyroModel m(s, FlightProgram::paper2012());
   m.start_run(7, 3);
   const double t = 100.0;
@@ -94,5 +95,25 @@ TEST(GyroModel, SameSeedSameBitsDifferentRunDifferentDraws) {
   EXPECT_NE(a.bias_dps(), b.bias_dps());
 }
 
+}  // namespace
+}  // namespace bins::sim
+
+namespace bins::sim {
+namespace {
+TEST(GyroModel, StageDispersionMovesTheTruthOffTheProgramOnly) {
+  SimParams s;
+  GyroModel a(s, FlightProgram::paper2012());
+  s.error_model.stage_rate_dispersion_dps = 0.05;
+  GyroModel b(s, FlightProgram::paper2012());
+  a.start_run(3, 4);
+  b.start_run(3, 4);
+  EXPECT_EQ(a.bias_dps(), b.bias_dps()) << "own stream: the other draws are unchanged";
+  const GyroTruthSample ga = a.sample(60.0 + 50.0), gb = b.sample(60.0 + 50.0);
+  EXPECT_LT((gb.truth_dps - ga.truth_dps - b.stage_dispersion_dps(0)).norm(), 1e-15);
+  EXPECT_GT(b.stage_dispersion_dps(0).norm(), 0.0);
+  EXPECT_NE(b.stage_dispersion_dps(0), b.stage_dispersion_dps(1));
+  EXPECT_NEAR(a.sample(60.0 + 200.0).truth_dps.z(), -0.11, 1e-5) << "no dispersion: the paper's truth";
+  EXPECT_NEAR(b.sample(60.0 + 200.0).truth_dps.z(), -0.11 + b.stage_dispersion_dps(1).z(), 1e-5);
+}
 }  // namespace
 }  // namespace bins::sim

@@ -226,3 +226,78 @@ TEST(Station, RangeChecks) {
   EXPECT_EQ(bv::make_station("X", 0, 0, 0, 90, s), bv::StationError::kMask);
   EXPECT_EQ(bv::make_station("", 0, 0, 0, 0, s), bv::StationError::kName);
 }
+
+TEST(Grouping, ShellsPlanesAndTolerances) {
+  auto c = std::make_unique<bv::Constellation>();
+  bv::Sgp4Error e;
+  // Walker-like 2 planes x 2 satellites (RAAN 0/180) + an odd inclination + an odd mean motion.
+  const bv::Tle s[] = {
+      make_tle("A1", 1, 60.0, 0.0, 0.001, 0, 0, 14.0),   make_tle("A2", 2, 60.0, 0.0, 0.001, 0, 180, 14.0),
+      make_tle("B1", 3, 60.0, 180.0, 0.001, 0, 90, 14.0), make_tle("B2", 4, 60.02, 180.0, 0.001, 0, 270, 14.0),
+      make_tle("C", 5, 61.0, 0.0, 0.001, 0, 0, 14.0),     make_tle("D", 6, 60.0, 0.0, 0.001, 0, 0, 14.1)};
+  for (const auto& t : s) ASSERT_EQ(c->add(t, e), bv::AddStatus::kOk);
+  c->group();
+  ASSERT_EQ(c->family_count(), 3u);
+  EXPECT_EQ(c->family(0).planes, 2u);
+  EXPECT_EQ(c->family(0).satellites, 4u) << "0.02 deg inclination difference is within tolerance";
+  EXPECT_TRUE(c->family(0).shifted);
+  EXPECT_EQ(c->sat(2).family, c->sat(0).family);
+  EXPECT_NEAR(c->sat(2).raan_offset_rad, bv::kPi, 1e-12);
+  EXPECT_NE(c->sat(4).family, c->sat(0).family);
+  EXPECT_NE(c->sat(5).family, c->sat(0).family);
+  EXPECT_FALSE(c->family(c->sat(4).family).shifted);
+}
+
+TEST(Walker, GeneratesTheDeltaPattern) {
+  bv::WalkerParams p;
+  p.total = 24; p.planes = 3; p.phasing = 1; p.altitude_km = 1414; p.inclination_deg = 52;
+  p.epoch_unix_s = t0();
+  bv::Tle tl[24];
+  ASSERT_EQ(bv::walker_delta(p, tl, 24), bv::WalkerError::kOk);
+  EXPECT_DOUBLE_EQ(tl[8].raan_deg, 120.0);
+  EXPECT_DOUBLE_EQ(tl[9].mean_anomaly_deg, 45.0 + 15.0);  // slot 1 of plane 1: 360/8 + F*360/T
+  const double a = 6378.135 + 1414.0;  // Kepler: n = sqrt(mu / a^3)
+  EXPECT_NEAR(tl[0].mean_motion_rev_per_day, std::sqrt(398600.8 / (a * a * a)) * 86400.0 / (2 * bv::kPi), 1e-7);
+  EXPECT_STREQ(tl[23].name, "WALKER-003-008");
+  p.phasing = 3;
+  EXPECT_EQ(bv::walker_delta(p, tl, 24), bv::WalkerError::kPhasing);
+  p.phasing = 1; p.planes = 5;
+  EXPECT_EQ(bv::walker_delta(p, tl, 24), bv::WalkerError::kPlanes);
+  p.planes = 3; p.altitude_km = 100;
+  EXPECT_EQ(bv::walker_delta(p, tl, 24), bv::WalkerError::kAltitude);
+  p.altitude_km = 1414;
+  EXPECT_EQ(bv::walker_delta(p, tl, 10), bv::WalkerError::kCapacity);
+}
+
+// Random orbits (LEO..HEO, any inclination, e up to 0.7) and random stations:
+// fast must find exactly the scan's windows (fixed seeds; 24 h each).
+class RandomOrbits : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(RandomOrbits, FastEqualsScan) {
+  unsigned s = GetParam() * 2654435761u + 12345u;
+  auto rnd = [&s]() {
+    s = s * 1664525u + 1013904223u;
+    return static_cast<double>(s >> 8) / 16777216.0;
+  };
+  auto w = std::make_unique<World>();
+  for (int k = 0; k < 4; ++k) {
+    bv::Station st;
+    char name[16];
+    std::snprintf(name, sizeof name, "R%d", k);
+    ASSERT_EQ(bv::make_station(name, -85.0 + 170.0 * rnd(), -180.0 + 360.0 * rnd(), 3000.0 * rnd(), 15.0 * rnd(), st),
+              bv::StationError::kOk);
+    w->st.push_back(st);
+  }
+  for (int k = 0; k < 8; ++k) {
+    const double n = 1.0 + 15.0 * rnd();  // rev/day
+    const double a = std::cbrt(398600.8 / std::pow(n * 2 * bv::kPi / 86400.0, 2));
+    const double emax = std::max(0.0, std::min(0.7, 1.0 - (6378.0 + 250.0) / a));
+    char name[16];
+    std::snprintf(name, sizeof name, "RND%d", k);
+    add(*w, make_tle(name, 94000u + static_cast<unsigned>(k), 180.0 * rnd(), 360.0 * rnd(), emax * rnd(),
+                     360.0 * rnd(), 360.0 * rnd(), n));
+  }
+  compare(*w, 24.0, 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, RandomOrbits, ::testing::Values(1u, 2u, 3u, 4u));  // 1..40 pass too
