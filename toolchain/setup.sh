@@ -31,7 +31,9 @@ cross_pkgs=(
   libgpiod-dev:arm64 libgtest-dev:arm64 libgmock-dev:arm64
   libgpiod-dev:armhf libgtest-dev:armhf libgmock-dev:armhf
 )
-vm_pkgs=( qemu-system-arm cpio busybox-static python3 )
+# qemu-system-arm: qemu-system-aarch64 (emulated flight computer, toolchain/vm);
+# systemd: systemd-analyze verify of the bins-fw unit (tests/cross).
+vm_pkgs=( qemu-system-arm cpio busybox-static python3 systemd )
 
 pkgs=("${host_pkgs[@]}")
 if [ "$want_cross" = 1 ]; then pkgs+=("${cross_pkgs[@]}"); fi

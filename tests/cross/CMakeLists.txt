@@ -36,9 +36,14 @@ add_test(NAME cross.install_stage
           "${CMAKE_INSTALL_PREFIX}" "${_machine}" "${_expect_progs}" "${_expect_data}")
 set_tests_properties(cross.install_stage PROPERTIES LABELS "unit;cross" TIMEOUT 60)
 
-find_program(SYSTEMD_ANALYZE systemd-analyze REQUIRED)
-add_test(NAME cross.systemd_unit_verify
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_unit.sh ${PROJECT_BINARY_DIR} "${CMAKE_INSTALL_PREFIX}")
+find_program(SYSTEMD_ANALYZE systemd-analyze)
+if(SYSTEMD_ANALYZE)
+  add_test(NAME cross.systemd_unit_verify
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_unit.sh ${PROJECT_BINARY_DIR} "${CMAKE_INSTALL_PREFIX}")
+else()  # never a silent skip
+  add_test(NAME cross.systemd_unit_verify COMMAND sh -c
+    "echo 'systemd-analyze missing: run toolchain/setup.sh --all (package systemd)'; exit 1")
+endif()
 set_tests_properties(cross.systemd_unit_verify PROPERTIES LABELS "unit;cross" TIMEOUT 60)
 
 # From the host build: configure + build the whole tree for each flight
