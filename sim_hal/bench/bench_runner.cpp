@@ -19,7 +19,7 @@ namespace {
 using protocol::DecodeStatus;
 
 void nap_ns(std::int64_t ns) {
-  timespec ts{ns / 1000000000, ns % 1000000000};
+  timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
   clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, nullptr);
 }
 

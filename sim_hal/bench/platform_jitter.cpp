@@ -42,7 +42,7 @@ LatenessStats measure_platform_jitter(int n, std::int64_t period_ns, bool fifo) 
   timespec next{}, now{};
   clock_gettime(CLOCK_MONOTONIC, &next);
   for (int i = 0; i < n; ++i) {
-    next.tv_nsec += period_ns;
+    next.tv_nsec += static_cast<long>(period_ns);
     while (next.tv_nsec >= 1000000000L) {
       next.tv_nsec -= 1000000000L;
       ++next.tv_sec;
