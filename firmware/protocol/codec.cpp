@@ -1,5 +1,7 @@
 #include "bins/protocol/codec.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "bins/core/mode.hpp"
@@ -69,9 +71,18 @@ const SignalDef& sig(Message m, std::size_t i) { return kMessages[static_cast<in
 
 std::uint64_t mask(std::uint8_t len) { return len >= 64 ? ~0ull : (1ull << len) - 1ull; }
 
-std::int64_t raw_limit(const SignalDef& s, double phys) {
-  return static_cast<std::int64_t>(std::llround((phys - s.offset) / s.factor));
+// Round half away from zero (= llround) for |r| < 2^52, inline: the codec
+// rounds 6 values per tick and the libm call dominated its cost.
+// (r - trunc(r) is exact there, so no double-rounding at .49999...)
+std::int64_t round_i64(double r) {
+  auto i = static_cast<std::int64_t>(r);
+  const double frac = r - static_cast<double>(i);
+  if (frac >= 0.5) ++i;
+  else if (frac <= -0.5) --i;
+  return i;
 }
+
+std::int64_t raw_limit(const SignalDef& s, double phys) { return round_i64((phys - s.offset) / s.factor); }
 
 std::uint64_t to_bits(const SignalDef& s, std::int64_t raw) {
   return static_cast<std::uint64_t>(raw) & mask(s.length);
@@ -112,27 +123,73 @@ std::uint64_t raw_or_nan(const SignalDef& s, double v) {
   return std::isnan(v) ? nan_raw(s) : phys_to_raw(s, v);
 }
 
+// Encoder accumulator: the signals of one frame are OR-ed into a 64-bit word
+// (prepare() zeroed the buffer; signals never overlap) and stored once, so
+// an encode costs a few instructions per signal. A signal beyond bit 63
+// (none in bins.dbc) goes through put_raw directly.
+struct Packer {
+  std::uint8_t* buf;
+  std::uint64_t w = 0;
+  void put(const SignalDef& s, std::uint64_t raw) {
+    if (s.start_bit + s.length <= 64u) w |= (raw & mask(s.length)) << s.start_bit;
+    else put_raw(buf, s, raw);
+  }
+  std::size_t done(Message m) {
+    const MessageDef& d = kMessages[static_cast<int>(m)];
+    for (std::size_t i = 0; i < d.dlc; ++i) buf[i] = static_cast<std::uint8_t>(buf[i] | ((w >> (8 * i)) & 0xFFu));
+    return finish(m, buf);
+  }
+};
+
 std::uint32_t sat16(std::uint32_t v) { return v > 0xFFFFu ? 0xFFFFu : v; }
 
 }  // namespace
 
 const MessageDef& message_def(Message m) { return kMessages[static_cast<int>(m)]; }
 
-std::uint8_t crc8(std::uint8_t data_id, const std::uint8_t* bytes, std::size_t n) {
-  std::uint8_t crc = 0xFF;
-  auto step = [&crc](std::uint8_t b) {
-    crc = static_cast<std::uint8_t>(crc ^ b);
+namespace {
+// CRC-8/SAE-J1850 table (poly 0x1D): one lookup per byte instead of 8 shifts
+// (the codec runs 5 CRCs per tick; see tests/perf/tick_cost.py).
+constexpr std::array<std::uint8_t, 256> make_crc_table() {
+  std::array<std::uint8_t, 256> t{};
+  for (unsigned i = 0; i < 256; ++i) {
+    auto c = static_cast<std::uint8_t>(i);
     for (int k = 0; k < 8; ++k) {
-      crc = (crc & 0x80u) != 0 ? static_cast<std::uint8_t>((crc << 1) ^ 0x1Du)
-                               : static_cast<std::uint8_t>(crc << 1);
+      c = (c & 0x80u) != 0 ? static_cast<std::uint8_t>((c << 1) ^ 0x1Du) : static_cast<std::uint8_t>(c << 1);
     }
-  };
-  step(data_id);
-  for (std::size_t i = 0; i < n; ++i) step(bytes[i]);
+    t[i] = c;
+  }
+  return t;
+}
+constexpr std::array<std::uint8_t, 256> kCrcTable = make_crc_table();
+}  // namespace
+
+std::uint8_t crc8(std::uint8_t data_id, const std::uint8_t* bytes, std::size_t n) {
+  std::uint8_t crc = kCrcTable[static_cast<std::uint8_t>(0xFFu ^ data_id)];
+  for (std::size_t i = 0; i < n; ++i) crc = kCrcTable[static_cast<std::uint8_t>(crc ^ bytes[i])];
   return static_cast<std::uint8_t>(crc ^ 0xFFu);
 }
 
+// Signals span at most 8 bytes (start_bit + length <= 64, Intel order):
+// gather the spanned bytes into one word, shift and mask, scatter back. The
+// bit-wise fallback covers the one case that does not fit (a 64-bit
+// unaligned span), which the protocol does not use.
+namespace {
+unsigned span_first(const SignalDef& s) { return s.start_bit / 8u; }
+unsigned span_last(const SignalDef& s) { return (s.start_bit + s.length - 1u) / 8u; }
+std::uint64_t gather(const std::uint8_t* buf, unsigned first, unsigned last) {
+  std::uint64_t w = 0;
+  for (unsigned i = last + 1; i-- > first;) w = (w << 8) | buf[i];
+  return w;
+}
+}  // namespace
+
 std::uint64_t get_raw(const std::uint8_t* buf, const SignalDef& s) {
+  if (s.length == 0) return 0;
+  const unsigned first = span_first(s), last = span_last(s), shift = s.start_bit % 8u;
+  if (last - first < 8u && shift + s.length <= 64u) {
+    return (gather(buf, first, last) >> shift) & mask(s.length);
+  }
   std::uint64_t v = 0;
   for (std::uint8_t i = 0; i < s.length; ++i) {
     const unsigned bit = s.start_bit + i;
@@ -142,6 +199,15 @@ std::uint64_t get_raw(const std::uint8_t* buf, const SignalDef& s) {
 }
 
 void put_raw(std::uint8_t* buf, const SignalDef& s, std::uint64_t raw) {
+  if (s.length == 0) return;
+  const unsigned first = span_first(s), last = span_last(s), shift = s.start_bit % 8u;
+  if (last - first < 8u && shift + s.length <= 64u) {
+    const std::uint64_t m = mask(s.length) << shift;
+    std::uint64_t w = gather(buf, first, last);
+    w = (w & ~m) | ((raw << shift) & m);
+    for (unsigned i = first; i <= last; ++i, w >>= 8) buf[i] = static_cast<std::uint8_t>(w & 0xFFu);
+    return;
+  }
   for (std::uint8_t i = 0; i < s.length; ++i) {
     const unsigned bit = s.start_bit + i;
     const auto m = static_cast<std::uint8_t>(1u << (bit % 8));
@@ -154,10 +220,10 @@ std::uint64_t phys_to_raw(const SignalDef& s, double phys) {
   const std::int64_t lo = raw_limit(s, s.min), hi = raw_limit(s, s.max);
   if (std::isnan(phys)) return to_bits(s, lo);
   const double r = (phys - s.offset) / s.factor;
-  // Compare in double before converting so huge values cannot overflow llround.
+  // Compare in double before converting so huge values cannot overflow the conversion.
   if (r <= static_cast<double>(lo)) return to_bits(s, lo);
   if (r >= static_cast<double>(hi)) return to_bits(s, hi);
-  std::int64_t v = std::llround(r);
+  std::int64_t v = round_i64(r);
   return to_bits(s, v < lo ? lo : (v > hi ? hi : v));
 }
 
@@ -171,9 +237,10 @@ double raw_to_phys(const SignalDef& s, std::uint64_t raw) {
 
 std::size_t encode_gyro(const GyroPayload& in, std::uint8_t* buf, std::size_t cap) {
   if (!prepare(Message::kGyro, buf, cap)) return 0;
-  for (std::size_t a = 0; a < 3; ++a) put_raw(buf, sig(Message::kGyro, a), raw_or_nan(sig(Message::kGyro, a), in.rate_dps[a]));
-  put_raw(buf, sig(Message::kGyro, 3), in.seq);
-  return finish(Message::kGyro, buf);
+  Packer pk{buf};
+  for (std::size_t a = 0; a < 3; ++a) pk.put(sig(Message::kGyro, a), raw_or_nan(sig(Message::kGyro, a), in.rate_dps[a]));
+  pk.put(sig(Message::kGyro, 3), in.seq);
+  return pk.done(Message::kGyro);
 }
 
 DecodeStatus decode_gyro(const std::uint8_t* buf, std::size_t len, GyroPayload& out) {
@@ -188,17 +255,19 @@ DecodeStatus decode_gyro(const std::uint8_t* buf, std::size_t len, GyroPayload& 
 
 std::size_t encode_rate(const EstimatePayload& in, std::uint8_t* buf, std::size_t cap) {
   if (!prepare(Message::kRate, buf, cap)) return 0;
-  for (std::size_t a = 0; a < 3; ++a) put_raw(buf, sig(Message::kRate, a), raw_or_nan(sig(Message::kRate, a), in.rate_dps[a]));
-  put_raw(buf, sig(Message::kRate, 3), in.counter & 0xFu);
-  return finish(Message::kRate, buf);
+  Packer pk{buf};
+  for (std::size_t a = 0; a < 3; ++a) pk.put(sig(Message::kRate, a), raw_or_nan(sig(Message::kRate, a), in.rate_dps[a]));
+  pk.put(sig(Message::kRate, 3), in.counter & 0xFu);
+  return pk.done(Message::kRate);
 }
 
 std::size_t encode_sigma(const EstimatePayload& in, std::uint8_t* buf, std::size_t cap) {
   if (!prepare(Message::kSigma, buf, cap)) return 0;
-  for (std::size_t a = 0; a < 3; ++a) put_raw(buf, sig(Message::kSigma, a), raw_or_nan(sig(Message::kSigma, a), in.sigma_dps[a]));
-  put_raw(buf, sig(Message::kSigma, 3), in.counter & 0xFu);
-  put_raw(buf, sig(Message::kSigma, 4), in.valid ? 1u : 0u);
-  return finish(Message::kSigma, buf);
+  Packer pk{buf};
+  for (std::size_t a = 0; a < 3; ++a) pk.put(sig(Message::kSigma, a), raw_or_nan(sig(Message::kSigma, a), in.sigma_dps[a]));
+  pk.put(sig(Message::kSigma, 3), in.counter & 0xFu);
+  pk.put(sig(Message::kSigma, 4), in.valid ? 1u : 0u);
+  return pk.done(Message::kSigma);
 }
 
 DecodeStatus decode_rate(const std::uint8_t* buf, std::size_t len, EstimatePayload& out) {
@@ -220,11 +289,12 @@ DecodeStatus decode_sigma(const std::uint8_t* buf, std::size_t len, EstimatePayl
 
 std::size_t encode_status(const StatusPayload& in, std::uint8_t* buf, std::size_t cap) {
   if (!prepare(Message::kStatus, buf, cap)) return 0;
-  put_raw(buf, sig(Message::kStatus, 0), in.mode & 0xFu);
-  put_raw(buf, sig(Message::kStatus, 1), in.counter & 0xFu);
-  put_raw(buf, sig(Message::kStatus, 2), in.health);
-  put_raw(buf, sig(Message::kStatus, 3), in.visibility);
-  return finish(Message::kStatus, buf);
+  Packer pk{buf};
+  pk.put(sig(Message::kStatus, 0), in.mode & 0xFu);
+  pk.put(sig(Message::kStatus, 1), in.counter & 0xFu);
+  pk.put(sig(Message::kStatus, 2), in.health);
+  pk.put(sig(Message::kStatus, 3), in.visibility);
+  return pk.done(Message::kStatus);
 }
 
 DecodeStatus decode_status(const std::uint8_t* buf, std::size_t len, StatusPayload& out) {
@@ -239,11 +309,12 @@ DecodeStatus decode_status(const std::uint8_t* buf, std::size_t len, StatusPaylo
 
 std::size_t encode_counters(const CountersPayload& in, std::uint8_t* buf, std::size_t cap) {
   if (!prepare(Message::kCounters, buf, cap)) return 0;
-  put_raw(buf, sig(Message::kCounters, 0), sat16(in.slips));
-  put_raw(buf, sig(Message::kCounters, 1), sat16(in.overruns));
-  put_raw(buf, sig(Message::kCounters, 2), sat16(in.rejected_samples));
-  put_raw(buf, sig(Message::kCounters, 3), sat16(in.dropped_frames));
-  return finish(Message::kCounters, buf);
+  Packer pk{buf};
+  pk.put(sig(Message::kCounters, 0), sat16(in.slips));
+  pk.put(sig(Message::kCounters, 1), sat16(in.overruns));
+  pk.put(sig(Message::kCounters, 2), sat16(in.rejected_samples));
+  pk.put(sig(Message::kCounters, 3), sat16(in.dropped_frames));
+  return pk.done(Message::kCounters);
 }
 
 DecodeStatus decode_counters(const std::uint8_t* buf, std::size_t len, CountersPayload& out) {
@@ -258,11 +329,12 @@ DecodeStatus decode_counters(const std::uint8_t* buf, std::size_t len, CountersP
 
 std::size_t encode_command(hal::Command cmd, std::uint8_t* buf, std::size_t cap) {
   if (!prepare(Message::kCommand, buf, cap)) return 0;
+  Packer pk{buf};
   const auto code = static_cast<std::uint8_t>(cmd);
-  put_raw(buf, sig(Message::kCommand, 0), code);
-  put_raw(buf, sig(Message::kCommand, 1), kCommandKey);
-  put_raw(buf, sig(Message::kCommand, 2), static_cast<std::uint8_t>(~code));
-  return finish(Message::kCommand, buf);
+  pk.put(sig(Message::kCommand, 0), code);
+  pk.put(sig(Message::kCommand, 1), kCommandKey);
+  pk.put(sig(Message::kCommand, 2), static_cast<std::uint8_t>(~code));
+  return pk.done(Message::kCommand);
 }
 
 DecodeStatus decode_command(const std::uint8_t* buf, std::size_t len, hal::Command& out) {

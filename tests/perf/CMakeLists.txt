@@ -7,3 +7,25 @@ if(BINS_BUILD_BENCHMARKS)
            --benchmark_min_time=0.01)
   set_tests_properties(perf.bench_loop_smoke PROPERTIES LABELS "perf")
 endif()
+
+# --- Cost of a tick (issue 6) --------------------------------------------------
+# The same in-memory CAN tick (tick_rig.hpp) counted by callgrind (budget check
+# in CI, deterministic) and timed by Google Benchmark. The issue budget (3000
+# instructions, flight filter) is reported met / NOT MET; CI fails above the
+# regression ceiling (measured 4213 on 2026-12-14 + 7%) until the tick fits.
+add_executable(bins_tick_cost_driver tick_cost_driver.cpp)
+target_link_libraries(bins_tick_cost_driver PRIVATE bins_executive bins_filter_bank bins_protocol
+  bins_sim_can bins_sim_hal bins_visibility bins_fw_options)
+find_program(BINS_VALGRIND valgrind REQUIRED)
+add_test(NAME perf.tick_cost_callgrind
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tick_cost.py
+          --driver $<TARGET_FILE:bins_tick_cost_driver> --valgrind ${BINS_VALGRIND}
+          --out ${CMAKE_CURRENT_BINARY_DIR}/tick_cost --budget-flight 3000 --ceiling-flight 4500)
+set_tests_properties(perf.tick_cost_callgrind PROPERTIES LABELS "perf" TIMEOUT 300)
+if(BINS_BUILD_BENCHMARKS)
+  add_executable(bins_bench_tick bench_tick.cpp)
+  target_link_libraries(bins_bench_tick PRIVATE bins_executive bins_filter_bank bins_protocol
+    bins_sim_can bins_sim_hal bins_visibility bins_fw_options benchmark::benchmark)
+  add_test(NAME perf.bench_tick_smoke COMMAND bins_bench_tick --benchmark_min_time=0.01)
+  set_tests_properties(perf.bench_tick_smoke PROPERTIES LABELS "perf")
+endif()
