@@ -43,7 +43,10 @@ target_compile_options(bins_strict INTERFACE -Wconversion -Wdouble-promotion -Ws
 add_compile_definitions(EIGEN_RUNTIME_NO_MALLOC EIGEN_MPL2_ONLY)
 
 if(BINS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # vptr off: flight-path libraries are -fno-rtti, and UBSan's vptr check needs
+  # their typeinfo (undefined references when tests with RTTI link them).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -38,6 +38,8 @@ CandumpLine parse_candump_line(std::string_view line, CandumpRecord& out) {
     if (digits >= 12) return CandumpLine::kBad;
     sec = sec * 10 + (line[i] - '0');
   }
+  // t_ns must fit int64 (found by tests/fuzz/fuzz_candump: 12 digits overflowed).
+  if (sec > 9'000'000'000) return CandumpLine::kBad;
   if (digits == 0 || i >= n || line[i] != '.') return CandumpLine::kBad;
   ++i;
   std::int64_t frac_ns = 0, scale = 100000000;

@@ -155,7 +155,7 @@ constexpr std::array<std::uint8_t, 256> make_crc_table() {
   for (unsigned i = 0; i < 256; ++i) {
     auto c = static_cast<std::uint8_t>(i);
     for (int k = 0; k < 8; ++k) {
-      c = (c & 0x80u) != 0 ? static_cast<std::uint8_t>((c << 1) ^ 0x1Du) : static_cast<std::uint8_t>(c << 1);
+      c = (c & 0x80u) != 0 ? static_cast<std::uint8_t>((c << 1) ^ 0x1D) : static_cast<std::uint8_t>(c << 1);
     }
     t[i] = c;
   }

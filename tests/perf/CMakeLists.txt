@@ -29,3 +29,17 @@ if(BINS_BUILD_BENCHMARKS)
   add_test(NAME perf.bench_tick_smoke COMMAND bins_bench_tick --benchmark_min_time=0.01)
   set_tests_properties(perf.bench_tick_smoke PROPERTIES LABELS "perf")
 endif()
+
+# --- Stack and footprint (issue 6) -------------------------------------------------
+add_executable(bins_stack_hwm stack_hwm.cpp)
+target_link_libraries(bins_stack_hwm PRIVATE bins_executive bins_filter_bank bins_protocol
+  bins_sim_can bins_sim_hal bins_visibility bins_fw_options pthread)
+# Needs the aarch64 tree the host suite builds (tests/cross fixture).
+if(NOT CMAKE_CROSSCOMPILING AND TARGET bins-fw AND TARGET bins-gyro-sim
+   AND "aarch64-linux-gnu" IN_LIST BINS_CROSS_TARGETS)
+  add_test(NAME perf.footprint_report
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/footprint_report.py --host ${CMAKE_BINARY_DIR}
+            --cross aarch64-linux-gnu=${CMAKE_BINARY_DIR}/cross/aarch64-linux-gnu --stack-limit 32768)
+  set_tests_properties(perf.footprint_report PROPERTIES LABELS "perf;cross-build"
+    FIXTURES_REQUIRED cross_aarch64-linux-gnu TIMEOUT 120)
+endif()
