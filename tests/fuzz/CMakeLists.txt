@@ -14,6 +14,11 @@
 option(BINS_FUZZ "Define the libFuzzer targets (needs clang; set by sanitize.build)" OFF)
 set(BINS_FUZZERS can_frames candump csv config tle)
 
+# What the fuzzers found, as unit cases in every build.
+add_executable(bins_fuzz_regressions fuzz_regressions_test.cpp)
+target_link_libraries(bins_fuzz_regressions PRIVATE bins_test_main bins_config bins_candump)
+gtest_discover_tests(bins_fuzz_regressions TEST_PREFIX "fuzz." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
 if(BINS_FUZZ)
   # toml++ as in the product builds (RelWithDebInfo: NDEBUG), so its internal
   # debug assertions -- several reachable from malformed TOML in 3.3, e.g.
