@@ -11,9 +11,12 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "bins/config/config_loader.hpp"
 #include "bins/executive/executive.hpp"
@@ -23,8 +26,13 @@
 #include "bins/protocol/codec.hpp"
 #include "bins/sim/gyro_model.hpp"
 #include "bins/sim/sim_can.hpp"
+#include "bins/visibility/flag_source.hpp"
 #include "phase_lock.hpp"
 #include "posix_clock.hpp"
+#include "sd_notify.hpp"
+#ifdef BINS_HAVE_GPIOD
+#include "gpio_discrete.hpp"
+#endif
 #include "socketcan_iface.hpp"
 
 using namespace bins;
@@ -180,14 +188,51 @@ int main(int argc, char** argv) {
     std::cerr << "bins-fw: " << bank.error() << "\n";
     return 2;
   }
+  // Visibility flags ([visibility], enabled = true): schedule built at init.
+  // The object is large (fixed capacity): allocated once, here.
+  std::unique_ptr<visibility::VisibilityFlagSource> flags;
+  if (params.visibility.enabled) {
+    std::vector<std::string> tles;
+    std::string err;
+    if (!visibility::read_tle_files(params.visibility, tles, err)) {
+      std::cerr << "bins-fw: " << err << "\n";
+      return 2;
+    }
+    flags = std::make_unique<visibility::VisibilityFlagSource>();
+    const visibility::InitReport rep = flags->init(params.visibility, tles, clock.utc_now());
+    for (const std::string& m : rep.warnings) std::fprintf(stderr, "bins-fw: warning: visibility: %s\n", m.c_str());
+    if (!rep.ok) {
+      std::cerr << "bins-fw: visibility: " << rep.error << "\n";
+      return 2;
+    }
+  }
   StderrWarnings warnings;
   ExecutiveWiring w;
+  w.flags = flags.get();
   w.clock = &clock;
   w.gyro = &gyro;
   w.output = &out;
   w.filter = &bank.get(params.filter.kind);
   w.commands = &gyro.commands();
   w.warnings = &warnings;
+#ifdef BINS_HAVE_GPIOD
+  hal_linux::GpiodDiscrete gpio;  // lift-off discrete in, flags/heartbeat out
+  if (params.gpio.enabled) {
+    std::string gerr;
+    if (!gpio.open(params.gpio, clock, gerr)) {
+      std::cerr << "bins-fw: " << gerr << "\n";
+      return 1;
+    }
+    w.discretes = &gpio;
+    std::fprintf(stderr, "bins-fw: gpio %s: %u output line(s), lift-off input %s\n", params.gpio.chip.c_str(),
+                 params.gpio.num_outputs, params.gpio.liftoff_enabled ? "yes" : "no");
+  }
+#else
+  if (params.gpio.enabled) {
+    std::cerr << "bins-fw: [gpio] enabled but this build has no libgpiod backend\n";
+    return 1;
+  }
+#endif
   Executive ex(params.executive, w);
   if (ex.start() != ExecStatus::kOk) {
     std::cerr << "bins-fw: executive failed to start (bad parameters)\n";
@@ -195,6 +240,14 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<InProcessSensor> sensor;
   if (sensor_port != nullptr) sensor = std::make_unique<InProcessSensor>(params, *sensor_port, ex.start_ns());
+
+  // systemd: READY once the loop is about to run, WATCHDOG=1 from the loop
+  // (a stuck loop stops feeding it), STOPPING on exit. Disabled outside systemd.
+  hal::linux_backend::SdNotifier sd;
+  if (sd.init(true) != hal::Status::kOk) {
+    std::fprintf(stderr, "bins-fw: warning: sd_notify unavailable (NOTIFY_SOCKET/WATCHDOG_USEC malformed or socket failed)\n");
+  }
+  sd.ready();
 
   struct sigaction sa {};
   sa.sa_handler = on_signal;  // no SA_RESTART: the sleep is retried to its deadline
@@ -218,13 +271,21 @@ int main(int argc, char** argv) {
     if (phase_lock && wait_ns > 0) {
       // Capture window: the sample may be a little late for the locked deadline.
       const hal::MonoNs until = deadline + wait_ns;
-      while (!gyro.sample_ready() && clock.now() < until && g_stop == 0) {
-        clock.sleep_until(clock.now() + poll_step_ns);
+      // One blocking wait on the socket (woken by the frame itself) instead of
+      // timer polling: the sample is processed ~one wake-up after it arrives.
+      // Only a sample of this period ends the wait: one left over from the
+      // previous period (it missed that window) would otherwise lock the loop
+      // one sample behind.
+      const hal::MonoNs fresh = deadline - period_ns / 2;
+      for (int i = 0; i < 8 && !gyro.fresh_sample_ready(fresh) && clock.now() < until && g_stop == 0; ++i) {
+        if (sock) sock->wait_readable(until);
+        else clock.sleep_until(std::min(until, clock.now() + poll_step_ns));
       }
     }
     ex.run_cycle();
+    sd.watchdog_tick(clock.now());
     const hal::EstimateMessage& m = ex.last_published();
-    if (phase_lock && m.has_sample && m.t_ns > deadline - period_ns) {
+    if (phase_lock && m.has_sample && m.t_ns > deadline - period_ns / 2) {
       ex.shift_phase(lock.update(deadline, m.t_ns));
     }
     if (stats_ns > 0 && clock.now() >= next_stats) {
@@ -232,6 +293,7 @@ int main(int argc, char** argv) {
       print_counters("stats", ex, gyro, out, sock ? sock->counters() : no_can);
     }
   }
+  sd.stopping();
   print_counters("final", ex, gyro, out, sock ? sock->counters() : no_can);
   return 0;
 }

@@ -2,7 +2,7 @@
 # Runs inside UML (toolchain/uml/uml-run.sh): bins-fw + bins-gyro-sim on
 # vcan0, everything on the bus recorded with `candump -l any`.
 #   e2e_guest.sh SCENARIO BIN_DIR OUT_DIR
-# Scenarios: nominal (+ cyclictest in the same session), faults, flood, updown.
+# Scenarios: nominal (+ cyclictest in the same session), faults, flood, updown, qemu.
 # Leaves run.log, truth.csv, fw.err, sim.err, fw.rc (and cyclictest.txt) in OUT_DIR.
 set -u
 S=$1 B=$2 O=$3
@@ -15,17 +15,30 @@ backend = "socketcan"
 interface = "vcan0"
 [runtime]
 stats_interval_s = 5.0
+lock_memory = true                   # pre-faults every page: no first-touch stalls in the loop
 TOML
-candump -l any & CD=$!
+# Kernel-side filters: only the protocol's frames are logged, so a flood does
+# not make candump itself (a system call per frame in UML) eat the guest's CPU.
+candump -l any,100:7FF,210:7FC,300:7FF & CD=$!
+read -r TX0 </sys/class/net/vcan0/statistics/tx_packets
 nap 0.3
-"$B/bins-fw" --config fw.toml 2>fw.err & FW=$!
+# E2E_FW_PREFIX / E2E_FW_BIN: run another build of bins-fw (qemu scenario:
+# the aarch64 build under qemu-user, which refuses every CAN_RAW option).
+${E2E_FW_PREFIX:-} "${E2E_FW_BIN:-$B/bins-fw}" --config fw.toml 2>fw.err & FW=$!
 nap 0.5
 SIM=("$B/bins-gyro-sim" --iface vcan0 --profile paper2012 --seed 1 --truth-out truth.csv)
 case "$S" in
-  nominal) "${SIM[@]}" --pad-s 20 --duration-s 40 2>sim.err ;;
+  nominal) # cyclictest beside the run (same 40 s): the platform's floor for the checks
+           cyclictest -m -i 40000 -l 1000 -q >cyclictest_during.txt 2>&1 & CT=$!
+           "${SIM[@]}" --pad-s 20 --duration-s 40 2>sim.err
+           st=$?; wait $CT; (exit $st) ;;
   faults)  "${SIM[@]}" --pad-s 8 --duration-s 26 \
              --faults crc:0.02,dlc:0.02,gap:0.02,dup:0.02,nan:0.02,sat:0.02,silence:16+1 2>sim.err ;;
-  flood)   "${SIM[@]}" --pad-s 4 --duration-s 13 --faults flood:6+5@4000 2>sim.err ;;
+  qemu)    "${SIM[@]}" --pad-s 4 --duration-s 14 2>sim.err ;;
+  flood)   # cyclictest beside the flood (from 5.5 s to 11.5 s): the platform's own floor
+           cyclictest -m -i 40000 -l 325 -q >cyclictest_during.txt 2>&1 & CT=$!
+           "${SIM[@]}" --pad-s 4 --duration-s 13 --faults flood:6+5@4000 2>sim.err
+           st=$?; wait $CT; (exit $st) ;;
   updown)  "${SIM[@]}" --pad-s 4 --duration-s 20 2>sim.err & SP=$!
            nap 7;  ip link set vcan0 down; echo "down $(date +%s.%N)" >events.txt
            nap 1.5; ip link set vcan0 up;  echo "up $(date +%s.%N)" >>events.txt
@@ -39,6 +52,7 @@ echo $? >sim.rc
 nap 0.3
 kill -TERM $FW; wait $FW; echo $? >fw.rc
 kill -INT $CD; wait $CD 2>/dev/null
+read -r TX1 </sys/class/net/vcan0/statistics/tx_packets 2>/dev/null && echo "$TX0 $TX1" >vcan0_tx_packets.txt
 mv candump-*.log run.log
 if [ "$S" = nominal ]; then cyclictest -m -i 40000 -l 250 -q >cyclictest.txt 2>&1; fi
 exit 0
