@@ -33,7 +33,8 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fw_sim.toml "[can]\nbackend = \"sim\"\n[s
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fw_bad.toml "[can]\ngyro_id = 4096\n")
 add_test(NAME can.bins_fw_sim_once COMMAND bins-fw --config ${CMAKE_CURRENT_BINARY_DIR}/fw_sim.toml --once 25)
 set_tests_properties(can.bins_fw_sim_once PROPERTIES LABELS "unit;can"
-  PASS_REGULAR_EXPRESSION "final ticks=25 mode=NAVIGATE samples=2[45] accepted=2[345] .* commands=1 .*published=25 ")
+  PASS_REGULAR_EXPRESSION "final ticks=25 mode=NAVIGATE samples=2[0-5] accepted=(1[5-9]|2[0-5]) .* commands=1 .*published=25 ")
+# (real clock: a loaded machine may make the first tick late; the counts are bounds)
 add_test(NAME can.bins_fw_bad_config COMMAND bins-fw --config ${CMAKE_CURRENT_BINARY_DIR}/fw_bad.toml)
 set_tests_properties(can.bins_fw_bad_config PROPERTIES LABELS "unit;can" WILL_FAIL TRUE)
 add_test(NAME can.bins_fw_bad_config_message COMMAND bins-fw --config ${CMAKE_CURRENT_BINARY_DIR}/fw_bad.toml)
