@@ -16,6 +16,9 @@ target_link_libraries(test_visibility_flags PRIVATE bins_visibility_config bins_
 target_compile_options(test_visibility_flags PRIVATE -Wno-mismatched-new-delete)
 gtest_discover_tests(test_visibility_flags PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# CLI-level checks run the host build's bins-visibility (the cross unit
+# suites cover the same library code through the gtests above under qemu-user).
+if(NOT CMAKE_CROSSCOMPILING)
 # Independent implementation: Skyfield (Debian python3-skyfield), via the CLI.
 add_test(NAME visibility_vs_skyfield
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/skyfield_check.py
@@ -26,6 +29,7 @@ set_tests_properties(visibility_vs_skyfield PROPERTIES LABELS unit TIMEOUT 300)
 add_test(NAME visibility_cli_bad_input
   COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:bins-visibility> ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(visibility_cli_bad_input PROPERTIES LABELS unit)
+endif()
 
 if(BINS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
