@@ -338,10 +338,16 @@ Verdict judge(const JudgeInput& in) {
          "line holder is '" + sc.expect_consumer + "'" + (seen_consumer.empty() ? "" : ", saw '" + seen_consumer + "'"));
     a.le("gpio.visibility_vs_can", mism_flags, lim.flag_mismatch_max, "reads",
          "flag lines disagree with the CAN VisibilityFlags of the same tick");
-    a.le("gpio.navigate_vs_mode", mism_nav, 0, "reads", "navigate line vs CAN Mode == NAVIGATE");
-    a.le("gpio.healthy_vs_health", mism_healthy, 0, "reads", "healthy line vs CAN Health fault bits");
-    bool hb_sensed = false;
-    for (const auto& l : sc.flag_lines) hb_sensed |= l.bit == 32;
+    bool hb_sensed = false, nav_sensed = false, healthy_sensed = false;
+    for (const auto& l : sc.flag_lines) {
+      hb_sensed |= l.bit == 32;
+      nav_sensed |= l.bit == 33;
+      healthy_sensed |= l.bit == 34;
+    }
+    // Only lines the scenario maps are judged: an unmapped line is not a pass.
+    if (nav_sensed) a.le("gpio.navigate_vs_mode", mism_nav, 0, "reads", "navigate line vs CAN Mode == NAVIGATE");
+    if (healthy_sensed)
+      a.le("gpio.healthy_vs_health", mism_healthy, 0, "reads", "healthy line vs CAN Health fault bits");
     if (hb_sensed)
       a.ge("gpio.heartbeat_toggle_fraction", hb_n > 0 ? static_cast<double>(hb_changes) / hb_n : kNaN, 0.5,
            "fraction", "heartbeat line changed between consecutive reads (toggles every tick)");
