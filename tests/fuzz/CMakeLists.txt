@@ -50,7 +50,7 @@ elseif(NOT CMAKE_CROSSCOMPILING AND NOT BINS_SANITIZE)
   # The unit suite of the sanitized tree (no UML/VM/cross/perf legs: those run
   # in the host suite; callgrind under ASan is meaningless).
   add_test(NAME sanitize.unit_suite COMMAND ctest --test-dir ${_dir}
-    -LE "hil|vcan|soak|cross-build|cross|acceptance|perf" --output-on-failure --no-tests=error -j 2)
+    -LE "hil|vcan|uml-qemu|soak|cross-build|cross|acceptance|perf" --output-on-failure --no-tests=error -j 2)
   set_tests_properties(sanitize.unit_suite PROPERTIES LABELS "cross-build;sanitize"
     FIXTURES_REQUIRED bins_sanitize TIMEOUT 1200)
   foreach(f IN LISTS BINS_FUZZERS)
