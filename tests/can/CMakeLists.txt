@@ -12,7 +12,7 @@ target_link_libraries(socketcan_tests PRIVATE bins_test_main bins_hal_linux_can)
 # One UML boot for the whole group.
 add_test(NAME vcan.socketcan_backend
   COMMAND env UML_TIMEOUT=120 bash ${BINS_UML_RUN} $<TARGET_FILE:socketcan_tests> --gtest_brief=1)
-set_tests_properties(vcan.socketcan_backend PROPERTIES LABELS "vcan" TIMEOUT 200)
+set_tests_properties(vcan.socketcan_backend PROPERTIES LABELS "vcan" TIMEOUT 200 RUN_SERIAL TRUE)
 
 # End-to-end on vcan0: bins-fw + bins-gyro-sim inside UML, recorded with
 # candump -l, analysed independently through the DBC (analyze_run.py).
