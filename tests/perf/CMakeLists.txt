@@ -16,12 +16,16 @@ endif()
 add_executable(bins_tick_cost_driver tick_cost_driver.cpp)
 target_link_libraries(bins_tick_cost_driver PRIVATE bins_executive bins_filter_bank bins_protocol
   bins_sim_can bins_sim_hal bins_visibility bins_fw_options)
-find_program(BINS_VALGRIND valgrind REQUIRED)
-add_test(NAME perf.tick_cost_callgrind
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tick_cost.py
-          --driver $<TARGET_FILE:bins_tick_cost_driver> --valgrind ${BINS_VALGRIND}
-          --out ${CMAKE_CURRENT_BINARY_DIR}/tick_cost --budget-flight 3000 --ceiling-flight 4500)
-set_tests_properties(perf.tick_cost_callgrind PROPERTIES LABELS "perf" TIMEOUT 300)
+# The host's valgrind counts host instructions: host build only (a cross
+# tree's driver is an ARM binary the host valgrind cannot run).
+if(NOT CMAKE_CROSSCOMPILING)
+  find_program(BINS_VALGRIND valgrind REQUIRED)
+  add_test(NAME perf.tick_cost_callgrind
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tick_cost.py
+            --driver $<TARGET_FILE:bins_tick_cost_driver> --valgrind ${BINS_VALGRIND}
+            --out ${CMAKE_CURRENT_BINARY_DIR}/tick_cost --budget-flight 3000 --ceiling-flight 4500)
+  set_tests_properties(perf.tick_cost_callgrind PROPERTIES LABELS "perf" TIMEOUT 300)
+endif()
 if(BINS_BUILD_BENCHMARKS)
   add_executable(bins_bench_tick bench_tick.cpp)
   target_link_libraries(bins_bench_tick PRIVATE bins_executive bins_filter_bank bins_protocol
