@@ -285,7 +285,7 @@ int main(int argc, char** argv) {
     ex.run_cycle();
     sd.watchdog_tick(clock.now());
     const hal::EstimateMessage& m = ex.last_published();
-    if (phase_lock && m.has_sample && m.t_ns > deadline - period_ns / 2) {
+    if (phase_lock && m.has_sample) {
       ex.shift_phase(lock.update(deadline, m.t_ns));
     }
     if (stats_ns > 0 && clock.now() >= next_stats) {

@@ -8,7 +8,12 @@
 // t + margin and returns a shift for the whole deadline grid:
 //   e = D - (t + margin), wrapped into (-P/2, P/2];  shift = -g * e
 // with g = 1 for the first sample (acquire) and `gain` after (track), so
-// sensor jitter is averaged, not followed. Silence means no update: the
+// sensor jitter is averaged, not followed. A sample that missed the capture
+// window is processed one tick late and still counts: its kernel timestamp
+// carries the sensor's phase whatever tick folds it in, and ignoring it would
+// leave a sensor that sits just past the window never acquired (seen on vcan:
+// a whole run one sample behind). Only samples older than one period (a
+// backlog, not this grid's neighbour) are ignored. Silence means no update: the
 // grid keeps its last phase and stays at the nominal period (absolute
 // deadlines). Pure arithmetic: no clock, no heap; unit-tested in sim time.
 #include <cstdint>
@@ -21,8 +26,10 @@ class PhaseLock {
       : period_(period_ns), margin_(margin_ns), gain_(gain) {}
 
   // deadline_ns: the deadline this tick slept to; sample_ns: newest sample
-  // folded in this tick. Returns the grid shift, ns (add to every later deadline).
+  // folded in this tick. Returns the grid shift, ns (add to every later
+  // deadline); 0 when the sample is too old to use (see above).
   std::int64_t update(std::int64_t deadline_ns, std::int64_t sample_ns) {
+    if (sample_ns <= deadline_ns - period_) return 0;
     std::int64_t e = (deadline_ns - (sample_ns + margin_)) % period_;
     if (e > period_ / 2) e -= period_;
     if (e <= -period_ / 2) e += period_;

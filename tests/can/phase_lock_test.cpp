@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <vector>
 
 #include "phase_lock.hpp"
 
@@ -39,4 +40,50 @@ TEST(PhaseLock, TracksAJitteringSensorWithoutDrift) {
   }
   // Locked: the mean phase error stays well inside the jitter.
   EXPECT_LT(std::abs(sum_e / n), 300'000.0);
+}
+
+// The loop as bins-fw runs it: wake at the deadline, wait up to `window` for a
+// sample of this period, fold in everything that has arrived, lock on the
+// newest. Returns the per-sample latency (fold-in time - arrival) of the last
+// samples once settled.
+static std::vector<std::int64_t> run_loop(std::int64_t sensor_phase_ns, std::int64_t window_ns, int ticks) {
+  PhaseLock l(kP, -1'000'000, 0.3);
+  std::int64_t deadline = 0;
+  std::int64_t next_sample = sensor_phase_ns;
+  std::vector<std::int64_t> pending, latency;
+  for (int k = 0; k < ticks; ++k) {
+    const std::int64_t until = deadline + window_ns;
+    while (next_sample <= deadline) { pending.push_back(next_sample); next_sample += kP; }
+    std::int64_t now = deadline;
+    const bool fresh = !pending.empty() && pending.back() >= deadline - kP / 2;
+    if (!fresh && next_sample <= until) { now = next_sample; pending.push_back(next_sample); next_sample += kP; }
+    else if (!fresh) now = until;
+    if (!pending.empty()) {
+      for (std::int64_t t : pending) if (k > ticks - 50) latency.push_back(now - t);
+      deadline += l.update(deadline, pending.back());
+      pending.clear();
+    }
+    deadline += kP;
+  }
+  return latency;
+}
+
+TEST(PhaseLock, AcquiresASensorThatArrivesJustAfterTheCaptureWindow) {
+  // Regression (vcan e2e): the first samples arrived 18.5 ms after the
+  // deadline with a 15 ms window, were folded in one tick late, and a lock
+  // that only took samples of the current half-period never moved: every
+  // estimate for the whole run was one sample (~39.5 ms) late.
+  for (std::int64_t phase : {16'000'000LL, 18'500'000LL, 25'000'000LL, 39'000'000LL}) {
+    const auto lat = run_loop(phase, 15'000'000, 400);
+    ASSERT_FALSE(lat.empty());
+    for (std::int64_t x : lat) EXPECT_LT(x, 2'000'000) << "sensor phase " << phase;
+  }
+}
+
+TEST(PhaseLock, IgnoresSamplesOlderThanOnePeriod) {
+  PhaseLock l(kP, kM, 0.3);
+  EXPECT_EQ(l.update(1'000'000'000, 1'000'000'000 - kP), 0);
+  EXPECT_FALSE(l.locked());
+  EXPECT_NE(l.update(1'000'000'000, 1'000'000'000 - kP + 1'000'000), 0);
+  EXPECT_TRUE(l.locked());
 }
