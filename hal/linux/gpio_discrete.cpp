@@ -40,15 +40,37 @@ bool GpiodDiscrete::open(const GpioParams& p, hal::Clock& clock, std::string& er
     close();
     return false;
   };
+  // One request for all output lines: gpiod_line_set_value_bulk() writes
+  // through the first line's request handle, so lines requested one by one
+  // would silently keep their initial level (seen on the PL061: only line 0
+  // followed the firmware). Together they also change in one ioctl.
+  gpiod_line_bulk bulk;
+  gpiod_line_bulk_init(&bulk);
+  int initial[16] = {};
   for (std::uint32_t i = 0; i < p.num_outputs; ++i) {
     const GpioOutputLine& o = p.outputs[i];
     errno = 0;
     if (o.offset >= nlines) { errno = ERANGE; return line_error(o.offset, "no such line"); }
     gpiod_line* l = gpiod_chip_get_line(chip_, o.offset);
     if (l == nullptr) return line_error(o.offset, "cannot get line");
-    if (gpiod_line_request_output(l, kConsumer, o.active_low ? 1 : 0) != 0)
-      return line_error(o.offset, "request as output failed");
+    if (gpiod_line_is_used(l)) {  // name the line the bulk request would fail on
+      errno = EBUSY;
+      const char* holder = gpiod_line_consumer(l);
+      return line_error(o.offset, (std::string("request as output failed (held by '") +
+                                   (holder != nullptr ? holder : "?") + "')").c_str());
+    }
+    gpiod_line_bulk_add(&bulk, l);
+    initial[i] = o.active_low ? 1 : 0;
     out_lines_[i] = l;
+  }
+  if (p.num_outputs > 0 && gpiod_line_request_bulk_output(&bulk, kConsumer, initial) != 0) {
+    std::string offs;
+    for (std::uint32_t i = 0; i < p.num_outputs; ++i) offs += (i ? "," : "") + std::to_string(p.outputs[i].offset);
+    c_.last_errno = errno;
+    error = "gpio: chip '" + p.chip + "' offsets " + offs + ": request as outputs failed: " +
+            (errno != 0 ? std::strerror(errno) : "failed");
+    close();
+    return false;
   }
   if (p.liftoff_enabled) {
     errno = 0;

@@ -13,7 +13,9 @@
 // polls pending edge events with a zero timeout (at most kMaxEventsPerRead
 // per call, the rest next tick) and debounces them against the event
 // timestamps (CLOCK_MONOTONIC, the hal::Clock base). write_outputs() sets
-// all output lines in one bulk call, only when the word's mapped bits change.
+// all output lines in one bulk call, only when the word's mapped bits change
+// (the output lines are requested together: libgpiod 1.6's bulk set writes
+// through one request handle).
 // No heap after open(); not thread-safe.
 #include <array>
 #include <cstdint>
@@ -40,7 +42,7 @@ class GpiodDiscrete final : public hal::DiscreteIo {
   ~GpiodDiscrete() override;
 
   // Start-up only. false + `error` ("gpio: chip 'gpiochip0' offset 5: request
-  // as output failed: Device or resource busy") on any failure; then nothing
+  // as output failed (held by 'gpioset'): Device or resource busy") on any failure; then nothing
   // stays requested.
   bool open(const GpioParams& p, hal::Clock& clock, std::string& error);
   void close();
