@@ -4,9 +4,9 @@
 pkg_check_modules(BINS_BENCH_GPIOD REQUIRED IMPORTED_TARGET libgpiod)
 
 add_library(bins_bench_core STATIC platform_jitter.cpp bench_scenario.cpp bench_judge.cpp bench_report.cpp
-  bench_debugfs.cpp)
+  bench_debugfs.cpp bench_schedule.cpp)
 target_include_directories(bins_bench_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(bins_bench_core PUBLIC bins_fw_options PRIVATE bins_tomlpp)
+target_link_libraries(bins_bench_core PUBLIC bins_fw_options bins_visibility PRIVATE bins_tomlpp)
 
 # The player needs the SocketCAN backend, the codec and the sim sensor model.
 if(TARGET bins_hal_linux_can AND TARGET bins_protocol AND TARGET bins_sim_hal)

@@ -1,5 +1,7 @@
 #include "bench_judge.hpp"
 
+#include <bit>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +16,11 @@ constexpr const char* kAxis[3] = {"x", "y", "z"};
 std::string fmt(const char* f, double a, double b = 0, double c = 0) {
   char buf[256];
   std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+std::string hexs(std::uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%x", v);
   return buf;
 }
 
@@ -50,6 +57,75 @@ std::uint32_t health_bit_of(FaultKind k) {
     case FaultKind::kNone: break;
   }
   return kNumHealthBits;
+}
+
+// Visibility flags against the bench-side schedule (scan of the firmware's own
+// TLEs, stations and pair map): CAN VisibilityFlags per tick, the sensed flag
+// lines per read, and the delay of every scheduled edge inside the run. Bits
+// within schedule_tolerance_ms of one of their edges are not judged there.
+void judge_schedule(Acc& a, const JudgeInput& in, const FlagSchedule& fs) {
+  const Record& rec = in.record;
+  const Limits& lim = in.scenario.limits;
+  const double tol = lim.schedule_tolerance_ms * 1e-3;
+  a.ge("visibility.mapped_bits", std::popcount(fs.mask), 1.0, "bits",
+       "flag bits driven by a loaded (satellite, station) pair of the firmware's [visibility] map");
+  if (fs.mask == 0 || !std::isfinite(rec.utc_at_t0_s)) return;
+  auto utc = [&](double t_s) { return rec.utc_at_t0_s + t_s; };
+  auto mismatch = [&](std::uint32_t got, std::uint32_t bits, double u) {
+    const std::uint32_t diff = (got ^ fs.word_at(u)) & bits;
+    for (std::uint32_t b = 0; b < 32; ++b)
+      if ((diff >> b & 1u) && fs.edge_distance(b, u) > tol) return true;
+    return false;
+  };
+  std::vector<const FwTick*> ticks;
+  for (const FwTick& t : rec.ticks)
+    if (t.has_status && std::isfinite(t.t_s)) ticks.push_back(&t);
+  if (ticks.empty()) return;
+  int can_bad = 0;
+  for (const FwTick* t : ticks) can_bad += mismatch(t->visibility, fs.mask, utc(t->t_s));
+  a.le("visibility.can_vs_schedule", can_bad, 0.0, "ticks",
+       "CAN VisibilityFlags differ from the bench's schedule (more than " + fmt("%.0f", lim.schedule_tolerance_ms) +
+           " ms from an edge)");
+
+  std::uint32_t sensed = 0;
+  for (const auto& l : in.scenario.flag_lines)
+    if (l.bit < 32) sensed |= 1u << l.bit;
+  sensed &= fs.mask;
+  if (sensed != 0 && in.scenario.flags != FlagSenseMethod::kNone) {
+    int gpio_bad = 0, n = 0;
+    for (const FlagSample& f : rec.flags) {
+      if (!f.ok) continue;
+      ++n;
+      gpio_bad += mismatch(static_cast<std::uint32_t>(f.word), sensed & static_cast<std::uint32_t>(f.known), utc(f.t_s));
+    }
+    a.le("gpio.flags_vs_schedule", n > 0 ? gpio_bad : kNaN, 0.0, "reads",
+         "flag lines differ from the bench's schedule (" + std::to_string(n) + " reads, lines of bits mask 0x" +
+             hexs(sensed) + ")");
+  }
+
+  const auto edges = fs.edges(utc(ticks.front()->t_s) + tol, utc(ticks.back()->t_s) - tol);
+  std::string list;
+  double worst = edges.empty() ? kNaN : -kInf;
+  for (const auto& e : edges) {
+    double d = kInf;
+    for (const FwTick* t : ticks) {
+      const double u = utc(t->t_s);
+      if (u < e.utc_s - tol) continue;
+      if (((t->visibility >> e.bit) & 1u) == (e.rising ? 1u : 0u)) {
+        d = u - e.utc_s;
+        break;
+      }
+    }
+    worst = std::max(worst, d);
+    if (list.size() < 200)
+      list += (list.empty() ? "" : ", ") + std::string("bit ") + std::to_string(e.bit) + (e.rising ? " on" : " off") +
+              " at t=" + fmt("%.1f", e.utc_s - rec.utc_at_t0_s) + " s";
+  }
+  a.ge("visibility.schedule_edges", static_cast<double>(edges.size()), lim.min_schedule_edges, "edges",
+       "scheduled flag edges inside the run" + (list.empty() ? std::string() : ": " + list));
+  if (!edges.empty())
+    a.le("visibility.edge_delay_max_ms", worst * 1e3, lim.flag_edge_delay_ms, "ms",
+         "scheduled AOS/LOS -> first tick whose CAN VisibilityFlags show it");
 }
 
 }  // namespace
@@ -352,6 +428,7 @@ Verdict judge(const JudgeInput& in) {
       a.ge("gpio.heartbeat_toggle_fraction", hb_n > 0 ? static_cast<double>(hb_changes) / hb_n : kNaN, 0.5,
            "fraction", "heartbeat line changed between consecutive reads (toggles every tick)");
   }
+  if (in.schedule != nullptr) judge_schedule(a, in, *in.schedule);
   return v;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Judges a bench Record against the requirements; pure function of its
 // inputs (no I/O), so every check is unit-tested with synthetic records.
+#include "bench_schedule.hpp"
 #include "bench_types.hpp"
 #include "bins/config/params.hpp"
 
@@ -12,6 +13,7 @@ struct JudgeInput {
   const FlightProgram& program;       // the firmware's program (its config)
   const ExecutiveParams& executive;   // the firmware's executive limits (its config)
   PlatformFloor floor;                // optional timing floor, same boot
+  const FlagSchedule* schedule = nullptr;  // expected visibility flags (firmware [visibility] enabled)
 };
 
 Verdict judge(const JudgeInput& in);

@@ -66,6 +66,7 @@ class Player {
     const double end_s = sc_.pad_s + sc_.flight_s;
     const auto n = static_cast<std::int64_t>(std::floor(end_s / fw_.executive.period_s));
     t0_ns_ = clock_.now() + period_ns_;  // first sample at t = 0 one period from now
+    rec_.utc_at_t0_s = static_cast<double>(clock_.utc_now() - clock_.now() + t0_ns_) * 1e-9;
     last_fw_s_ = 0;
     for (std::int64_t k = 0; k <= n && rec_.abort_reason.empty(); ++k) {
       wait_until(t0_ns_ + k * period_ns_);

@@ -163,7 +163,8 @@ bool parse(Reader& r, const toml::table& root, Scenario& sc) {
     Limits& l = sc.limits;
     if (!r.keys(*t, p, {"period_tolerance_ms", "period_p99_ms", "extra_missed_ticks", "latency_p99_ms",
                         "latency_max_ms", "band_dps", "settle_s", "sigma_coverage_min", "liftoff_max_s",
-                        "startup_timeout_s", "error_frame_abort_s", "flag_mismatch_max"}) ||
+                        "startup_timeout_s", "error_frame_abort_s", "flag_mismatch_max", "schedule_tolerance_ms",
+                        "flag_edge_delay_ms", "min_schedule_edges"}) ||
         !r.num(*t, p, "period_tolerance_ms", l.period_tolerance_ms, 0.001, 100) ||
         !r.num(*t, p, "period_p99_ms", l.period_p99_ms, 0, 1000) ||
         !r.num(*t, p, "extra_missed_ticks", l.extra_missed_ticks, 0, 100000) ||
@@ -174,7 +175,10 @@ bool parse(Reader& r, const toml::table& root, Scenario& sc) {
         !r.num(*t, p, "liftoff_max_s", l.liftoff_max_s, 0.001, 60) ||
         !r.num(*t, p, "startup_timeout_s", l.startup_timeout_s, 0.1, 600) ||
         !r.num(*t, p, "error_frame_abort_s", l.error_frame_abort_s, 0.1, 600) ||
-        !r.integer(*t, p, "flag_mismatch_max", l.flag_mismatch_max, 0, 100000))
+        !r.integer(*t, p, "flag_mismatch_max", l.flag_mismatch_max, 0, 100000) ||
+        !r.num(*t, p, "schedule_tolerance_ms", l.schedule_tolerance_ms, 0, 10000) ||
+        !r.num(*t, p, "flag_edge_delay_ms", l.flag_edge_delay_ms, 1, 10000) ||
+        !r.integer(*t, p, "min_schedule_edges", l.min_schedule_edges, 0, 100000))
       return false;
     if (const auto* b = t->get_as<toml::array>("band_dps")) {
       l.band_dps.clear();

@@ -72,6 +72,10 @@ struct Limits {
   double startup_timeout_s = 5.0;       // first firmware frame
   double error_frame_abort_s = 2.0;     // error frames without any firmware frame -> abort
   int flag_mismatch_max = 0;            // GPIO vs CAN disagreements (outside 1-tick transitions)
+  // Visibility flags vs the bench-side schedule (bench_schedule.hpp):
+  double schedule_tolerance_ms = 100.0;  // no judgement this close to a scheduled edge (tick + read + clock offset)
+  double flag_edge_delay_ms = 100.0;     // scheduled edge -> first CAN tick showing it
+  int min_schedule_edges = 0;            // scheduled edges the run must contain (0: none required)
 };
 
 struct Scenario {
@@ -144,6 +148,7 @@ struct Record {
   std::vector<FlagSample> flags;
   BusStats bus;
   double liftoff_request_t_s = kNaN;
+  double utc_at_t0_s = kNaN;  // bench UTC (CLOCK_REALTIME) at t = 0: t_s + this = UTC
   double end_t_s = 0.0;
   std::string abort_reason;  // non-empty: the run stopped early (no firmware, bus errors, ...)
 };

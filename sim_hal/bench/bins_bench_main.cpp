@@ -130,7 +130,22 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bins-bench: platform floor during the run: lateness p50 %.0f us, p99 %.0f us, max %.0f us, "
                  "late > half a period %d/%d\n", during.median_us, during.p99_us, during.max_us, during.missed, during.n);
   }
-  const bins::bench::Verdict v = bins::bench::judge({sc, rec, fw.program, fw.executive, floor});
+  // Expected visibility flags over the run (+ margins), from the firmware's own
+  // [visibility] config, by the schedule's independent `scan` method.
+  bins::bench::FlagSchedule schedule;
+  const bool judge_flags = fw.visibility.enabled && std::isfinite(rec.utc_at_t0_s);
+  if (judge_flags) {
+    std::string serr;
+    std::vector<std::string> warns;
+    const double t0 = rec.utc_at_t0_s - 60.0, t1 = rec.utc_at_t0_s + sc.pad_s + sc.flight_s + 60.0;
+    if (!bins::bench::compute_flag_schedule(fw.visibility, t0, t1, schedule, serr, warns)) {
+      std::fprintf(stderr, "bins-bench: visibility schedule: %s\n", serr.c_str());
+      return 2;
+    }
+    for (const auto& w : warns) std::fprintf(stderr, "bins-bench: visibility schedule: warning: %s\n", w.c_str());
+  }
+  const bins::bench::Verdict v =
+      bins::bench::judge({sc, rec, fw.program, fw.executive, floor, judge_flags ? &schedule : nullptr});
   std::string err;
   if (!bins::bench::write_report(out_dir, meta, sc, rec, floor, v, err))
     std::fprintf(stderr, "bins-bench: %s\n", err.c_str());

@@ -74,7 +74,8 @@ struct Fixture {
     rec.bus.fw_frames = rec.ticks.size() * 4;
     rec.end_t_s = sc.pad_s + sc.flight_s;
   }
-  Verdict run() const { return judge({sc, rec, prog, ex, floor}); }
+  const FlagSchedule* schedule = nullptr;
+  Verdict run() const { return judge({sc, rec, prog, ex, floor, schedule}); }
 };
 
 const Check* find(const Verdict& v, const std::string& name) {
@@ -323,5 +324,84 @@ TEST(BenchJudge, SigmaBelowTheWireResolutionIsNotOverconfidence) {
   for (auto& t : f.rec.ticks) t.rate_dps[2] += 0.001;
   EXPECT_FALSE(find(f.run(), "accuracy.sigma_coverage")->pass);
 }
+// --- visibility flags vs the bench-side schedule -----------------------------------
+// The fixture's flag 0 is on for ticks [100, 200), [300, 400), ...: a schedule
+// with those intervals (UTC = t + 1e9 s) is what a correct firmware shows.
+constexpr double kUtc0 = 1.0e9;
+FlagSchedule fixture_schedule(double shift_s = 0.0) {
+  FlagSchedule s;
+  s.mask = 1u;
+  s.start_utc_s = kUtc0 - 60;
+  s.stop_utc_s = kUtc0 + 120;
+  for (int k = 100; k < 1400; k += 200) s.on.push_back({0, kUtc0 + k * kP + shift_s, kUtc0 + (k + 100) * kP + shift_s});
+  return s;
+}
+
+TEST(BenchJudge, FlagsFollowingTheScheduleAreJudgedAndPass) {
+  Fixture f;
+  f.rec.utc_at_t0_s = kUtc0;
+  const FlagSchedule s = fixture_schedule();
+  f.schedule = &s;
+  const Verdict v = f.run();
+  EXPECT_EQ(v.failed(), 0) << ::testing::PrintToString(failed(v));
+  ASSERT_NE(find(v, "visibility.schedule_edges"), nullptr);
+  EXPECT_EQ(find(v, "visibility.schedule_edges")->figure, 13);  // edges at 4, 8, ..., 52 s
+  EXPECT_NEAR(find(v, "visibility.edge_delay_max_ms")->figure, 5.0, 1e-3);  // UTC ~1e9 s: 0.1 us resolution
+  EXPECT_EQ(find(v, "gpio.flags_vs_schedule")->figure, 0);
+}
+
+TEST(BenchJudge, FlagsStuckOffFailAgainstTheSchedule) {
+  Fixture f;
+  f.rec.utc_at_t0_s = kUtc0;
+  for (auto& t : f.rec.ticks) t.visibility = 0;
+  for (auto& r : f.rec.flags) r.word &= ~1ull;
+  const FlagSchedule s = fixture_schedule();
+  f.schedule = &s;
+  const Verdict v = f.run();
+  EXPECT_FALSE(find(v, "visibility.can_vs_schedule")->pass);
+  EXPECT_FALSE(find(v, "visibility.edge_delay_max_ms")->pass);  // rising edges never shown
+  EXPECT_FALSE(find(v, "gpio.flags_vs_schedule")->pass);
+}
+
+TEST(BenchJudge, FlagEdgesShownLateFail) {
+  Fixture f;
+  f.rec.utc_at_t0_s = kUtc0;
+  const FlagSchedule s = fixture_schedule(-0.2);  // the firmware switches 200 ms after the schedule
+  f.schedule = &s;
+  const Verdict v = f.run();
+  EXPECT_FALSE(find(v, "visibility.edge_delay_max_ms")->pass);
+  EXPECT_NEAR(find(v, "visibility.edge_delay_max_ms")->figure, 205.0, 1e-3);
+  EXPECT_FALSE(find(v, "visibility.can_vs_schedule")->pass);  // ticks 100-200 ms after each edge
+}
+
+TEST(BenchJudge, FlagLineDisagreeingWithTheScheduleFails) {
+  Fixture f;
+  f.rec.utc_at_t0_s = kUtc0;
+  for (int i = 150; i < 160; ++i) f.rec.flags[static_cast<std::size_t>(i)].word ^= 1u;
+  const FlagSchedule s = fixture_schedule();
+  f.schedule = &s;
+  const Verdict v = f.run();
+  EXPECT_TRUE(find(v, "visibility.can_vs_schedule")->pass);
+  EXPECT_FALSE(find(v, "gpio.flags_vs_schedule")->pass);
+  EXPECT_EQ(find(v, "gpio.flags_vs_schedule")->figure, 10);
+}
+
+TEST(BenchJudge, RunWithoutTheRequiredScheduledEdgesFails) {
+  Fixture f;
+  f.rec.utc_at_t0_s = kUtc0;
+  f.sc.limits.min_schedule_edges = 14;
+  const FlagSchedule s = fixture_schedule();
+  f.schedule = &s;
+  EXPECT_EQ(failed(f.run()), std::vector<std::string>{"visibility.schedule_edges"});
+}
+
+TEST(BenchJudge, VisibilityEnabledWithoutAnyLoadedMappedSatelliteFails) {
+  Fixture f;
+  f.rec.utc_at_t0_s = kUtc0;
+  FlagSchedule s;  // mask 0
+  f.schedule = &s;
+  EXPECT_EQ(failed(f.run()), std::vector<std::string>{"visibility.mapped_bits"});
+}
+
 }  // namespace
 }  // namespace bins::bench

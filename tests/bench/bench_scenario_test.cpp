@@ -9,6 +9,9 @@
 #include "bench_debugfs.hpp"
 #include "bench_report.hpp"
 #include "bench_scenario.hpp"
+#include "bench_schedule.hpp"
+#include "bins/config/config_loader.hpp"
+#include "bins/visibility/schedule.hpp"
 
 namespace bins::bench {
 namespace {
@@ -174,6 +177,57 @@ TEST(BenchReport, WritesAllFilesOrSaysWhy) {
   std::remove(dir.c_str());
   EXPECT_FALSE(write_report("/proc/no-such-dir", {"t", "can1", "", "", 0.04}, sc, rec, {}, v, err));
   EXPECT_NE(err.find("cannot write"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace bins::bench
+
+namespace bins::bench {
+namespace {
+
+// The emulated flight computer's flight (toolchain/vm): its firmware config and
+// the VM clock must give the run the four flag edges hil-vm.toml requires; the
+// bench recomputes them exactly this way (scan method) inside the VM.
+TEST(BenchSchedule, HilVmConfigHasFourFlagEdgesInTheRun) {
+  bins::Params fw;
+  const auto r = bins::load_config_file(BINS_VM_ETC_DIR "/bins-hil.toml", fw);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(fw.visibility.enabled);
+  ASSERT_EQ(fw.visibility.tle_files.size(), 1U);
+  fw.visibility.tle_files[0] = BINS_VM_ETC_DIR "/hil-constellation.tle";  // /etc/bins/vm in the image
+  double t0 = 0;
+  ASSERT_TRUE(bins::visibility::parse_iso8601("2026-12-15T01:28:16Z", t0));  // session-hil.sh's clock
+  FlagSchedule s;
+  std::string err;
+  std::vector<std::string> warns;
+  ASSERT_TRUE(compute_flag_schedule(fw.visibility, t0 - 60, t0 + 130, s, err, warns)) << err;
+  EXPECT_TRUE(warns.empty());
+  EXPECT_EQ(s.mask, 0xFu);
+  const auto e = s.edges(t0 + 1, t0 + 66);  // the bench run: 20 s pad + 46 s flight, started ~1 s after
+  ASSERT_EQ(e.size(), 4U);
+  const double at[4] = {12.4, 19.7, 36.5, 47.5};  // as the config's comment states
+  const bool rising[4] = {false, true, true, false};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(e[i].bit, i);
+    EXPECT_EQ(e[i].rising, rising[i]);
+    EXPECT_NEAR(e[i].utc_s - t0, at[i], 0.1);
+  }
+  // Outside the edges the word is what the intervals say: bit 0 on at the start.
+  EXPECT_EQ(s.word_at(t0 + 5) & 0xFu, 0x9u);   // bits 0 and 3 in view
+  EXPECT_EQ(s.word_at(t0 + 40) & 0xFu, 0xEu);  // bit 0 gone, 1 and 2 came, 3 still
+}
+
+TEST(BenchSchedule, UnreadableTleFileIsAnError) {
+  bins::visibility::VisibilityParams p;
+  p.enabled = true;
+  p.tle_files = {"/nonexistent/x.tle"};
+  p.stations = {{"S", 45, 10, 0, 10}};
+  p.flags = {{"SAT", "S", 0}};
+  FlagSchedule s;
+  std::string err;
+  std::vector<std::string> warns;
+  EXPECT_FALSE(compute_flag_schedule(p, 1e9, 1e9 + 60, s, err, warns));
+  EXPECT_NE(err.find("/nonexistent/x.tle"), std::string::npos);
 }
 
 }  // namespace

@@ -15,6 +15,10 @@ else SCN=$BINS_HIL_SCENARIO; fi
 step "bins-fw on can0"
 chk test -x /usr/bin/bins-fw -a -x /usr/bin/bins-bench
 metric bins_fw_stripped_bytes "$(stat -c %s /usr/bin/bins-fw)"
+# UTC of the flight: the visibility flags of toolchain/vm/etc/bins-hil.toml
+# have four scheduled edges 12-47 s after this instant (bins-bench recomputes
+# and judges them). Both programs read this same clock.
+chk date -u -s "${BINS_HIL_UTC:-2026-12-15 01:28:16}"
 fw_t0=$(uptime_s)
 bins-fw --config "$CFG" --iface can0 > /tmp/fw.log 2>&1 & fw=$!
 # Up when it holds its GPIO lines (gpio configured) or after 1 s.
