@@ -49,7 +49,9 @@ set_tests_properties(cross.systemd_unit_verify PROPERTIES LABELS "unit;cross" TI
 # From the host build: configure + build the whole tree for each flight
 # computer target and run its unit suite under qemu-user, so the README's one
 # test command covers the cross builds. Same settings as the aarch64/armhf
-# presets, in this build's own tree (cross/<target>).
+# presets, in this build's own tree (cross/<target>), minus -g: GCC's code does
+# not depend on -g, the installed binaries are stripped anyway, and debug info
+# is a third of the compile time of these trees.
 if(NOT CMAKE_CROSSCOMPILING)
   set(BINS_CROSS_TARGETS "aarch64-linux-gnu;arm-linux-gnueabihf" CACHE STRING
     "Cross builds the host suite configures, builds and tests (toolchain/<triple>.cmake)")
@@ -57,7 +59,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   foreach(triple IN LISTS BINS_CROSS_TARGETS)
     set(_dir ${CMAKE_BINARY_DIR}/cross/${triple})
     add_test(NAME cross.${triple}.build COMMAND sh -c
-      "mkdir -p '${CMAKE_BINARY_DIR}/cross' && cmake -S '${PROJECT_SOURCE_DIR}' -B '${_dir}' -G Ninja -DCMAKE_TOOLCHAIN_FILE='${PROJECT_SOURCE_DIR}/toolchain/${triple}.cmake' -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_INSTALL_PREFIX=/usr -DBINS_BUILD_BENCHMARKS=OFF >'${_dir}.configure.log' 2>&1 || { cat '${_dir}.configure.log'; exit 1; }; cmake --build '${_dir}' -j ${BINS_CROSS_JOBS}")
+      "mkdir -p '${CMAKE_BINARY_DIR}/cross' && cmake -S '${PROJECT_SOURCE_DIR}' -B '${_dir}' -G Ninja -DCMAKE_TOOLCHAIN_FILE='${PROJECT_SOURCE_DIR}/toolchain/${triple}.cmake' -DCMAKE_BUILD_TYPE=RelWithDebInfo '-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -DNDEBUG' '-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -DNDEBUG' -DCMAKE_INSTALL_PREFIX=/usr -DBINS_BUILD_BENCHMARKS=OFF >'${_dir}.configure.log' 2>&1 || { cat '${_dir}.configure.log'; exit 1; }; cmake --build '${_dir}' -j ${BINS_CROSS_JOBS}")
     set_tests_properties(cross.${triple}.build PROPERTIES LABELS "cross-build"
       FIXTURES_SETUP cross_${triple} TIMEOUT 1200 RUN_SERIAL ON)
     add_test(NAME cross.${triple}.unit COMMAND ctest --test-dir ${_dir} -LE "hil|vcan|soak|cross-build"

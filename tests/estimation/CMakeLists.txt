@@ -1,11 +1,13 @@
 # Estimation: unit tests (gtest, FP traps), the Monte-Carlo harness used to
 # measure the filters' interpretations (bins-est-mc), and the per-step benchmark.
-add_library(bins_est_mc STATIC mc_harness.cpp)
-target_include_directories(bins_est_mc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(bins_est_mc PUBLIC bins_estimation bins_sim_hal bins_warnings)
-
-add_executable(bins-est-mc est_mc_main.cpp)
-target_link_libraries(bins-est-mc PRIVATE bins_est_mc bins_cli11)
+# Developer tools (host): no test runs them, so cross and sanitizer trees skip them.
+if(NOT CMAKE_CROSSCOMPILING AND NOT BINS_SANITIZE)
+  add_library(bins_est_mc STATIC mc_harness.cpp)
+  target_include_directories(bins_est_mc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(bins_est_mc PUBLIC bins_estimation bins_sim_hal bins_warnings)
+  add_executable(bins-est-mc est_mc_main.cpp)
+  target_link_libraries(bins-est-mc PRIVATE bins_est_mc bins_cli11)
+endif()
 
 add_executable(bins_test_estimation test_paper_filter.cpp test_flight_filter.cpp)
 target_link_libraries(bins_test_estimation PRIVATE bins_estimation bins_test_main)
@@ -18,5 +20,7 @@ if(BINS_BUILD_BENCHMARKS)
 endif()
 
 # Instruction counts per step under callgrind (count_instructions.sh).
-add_executable(bins-est-step-count step_count_main.cpp)
-target_link_libraries(bins-est-step-count PRIVATE bins_estimation)
+if(NOT CMAKE_CROSSCOMPILING AND NOT BINS_SANITIZE)
+  add_executable(bins-est-step-count step_count_main.cpp)
+  target_link_libraries(bins-est-step-count PRIVATE bins_estimation)
+endif()
