@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bins/config/config_loader.hpp"
+#include "bins/core/duration_histogram.hpp"
 #include "bins/executive/executive.hpp"
 #include "bins/executive/filter_bank.hpp"
 #include "bins/protocol/can_estimate_output.hpp"
@@ -264,9 +265,14 @@ int main(int argc, char** argv) {
   hal::MonoNs next_stats = clock.now() + stats_ns;
   const hal::CanCounters no_can{};
 
+  // The loop's own timing, for comparison with the platform's (cyclictest):
+  // wake-up lateness after each absolute sleep, and sample (kernel receive
+  // stamp) to publish. 10 us bins up to one period; static, no heap.
+  static DurationHistogram<4000> lateness(10'000), to_publish(10'000);
   for (std::uint64_t k = 0; g_stop == 0 && (once == 0 || k < once); ++k) {
     const hal::MonoNs deadline = ex.next_deadline();
     clock.sleep_until(deadline);
+    lateness.add(clock.now() - deadline);
     if (sensor) sensor->step(clock.now());
     if (phase_lock && wait_ns > 0) {
       // Capture window: the sample may be a little late for the locked deadline.
@@ -283,8 +289,10 @@ int main(int argc, char** argv) {
       }
     }
     ex.run_cycle();
-    sd.watchdog_tick(clock.now());
+    const hal::MonoNs published = clock.now();
+    sd.watchdog_tick(published);
     const hal::EstimateMessage& m = ex.last_published();
+    if (m.has_sample) to_publish.add(published - m.t_ns);
     if (phase_lock && m.has_sample) {
       ex.shift_phase(lock.update(deadline, m.t_ns));
     }
@@ -295,5 +303,12 @@ int main(int argc, char** argv) {
   }
   sd.stopping();
   print_counters("final", ex, gyro, out, sock ? sock->counters() : no_can);
+  auto us = [](std::int64_t ns) { return static_cast<double>(ns) / 1e3; };
+  std::fprintf(stderr,
+               "bins-fw: timing ticks=%llu wake_lateness_us p50=%.0f p99=%.0f max=%.0f "
+               "sample_to_publish_us n=%llu p50=%.0f p99=%.0f max=%.0f (10 us bins)\n",
+               static_cast<unsigned long long>(lateness.count()), us(lateness.quantile_ns(0.5)),
+               us(lateness.quantile_ns(0.99)), us(lateness.max_ns()), static_cast<unsigned long long>(to_publish.count()),
+               us(to_publish.quantile_ns(0.5)), us(to_publish.quantile_ns(0.99)), us(to_publish.max_ns()));
   return 0;
 }

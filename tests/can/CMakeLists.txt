@@ -23,8 +23,8 @@ foreach(scenario nominal faults flood updown)
   set_tests_properties(vcan.e2e_${scenario} PROPERTIES LABELS "vcan" TIMEOUT 240 RUN_SERIAL TRUE)
 endforeach()
 
-add_executable(phase_lock_tests phase_lock_test.cpp)
-target_include_directories(phase_lock_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/app)
+add_executable(phase_lock_tests phase_lock_test.cpp duration_histogram_test.cpp)
+target_include_directories(phase_lock_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/app ${PROJECT_SOURCE_DIR}/firmware/include)
 target_link_libraries(phase_lock_tests PRIVATE bins_test_main)
 gtest_discover_tests(phase_lock_tests PROPERTIES LABELS "unit;can")
 
@@ -54,3 +54,10 @@ if(NOT CMAKE_CROSSCOMPILING AND BINS_QEMU_AARCH64 AND EXISTS ${PROJECT_SOURCE_DI
   set_tests_properties(vcan.e2e_qemu_aarch64 PROPERTIES LABELS "uml-qemu" TIMEOUT 240 RUN_SERIAL TRUE
     FIXTURES_REQUIRED cross_aarch64-linux-gnu)
 endif()
+
+# The loop's timing against the platform's floor in one UML session (issue 6):
+# cyclictest -l 1500, then bins-fw --once 1500 on vcan0, the sensor simulator
+# running during both; p99 ratios checked against 1.5 (latency_report.py).
+add_test(NAME vcan.latency_vs_cyclictest COMMAND sh -c
+  "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/latency' && UML_TIMEOUT=200 bash '${BINS_UML_RUN}' bash '${CMAKE_CURRENT_SOURCE_DIR}/latency_guest.sh' '$<TARGET_FILE_DIR:bins-fw>' '${CMAKE_CURRENT_BINARY_DIR}/latency' 1500 </dev/null && /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/latency_report.py' '${CMAKE_CURRENT_BINARY_DIR}/latency' --md '${CMAKE_CURRENT_BINARY_DIR}/latency/report.md'")
+set_tests_properties(vcan.latency_vs_cyclictest PROPERTIES LABELS "vcan" TIMEOUT 300 RUN_SERIAL TRUE)
