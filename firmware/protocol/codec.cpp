@@ -1,8 +1,10 @@
 #include "bins/protocol/codec.hpp"
 
-#include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstring>
+#include <utility>
 
 #include "bins/core/mode.hpp"
 
@@ -67,14 +69,12 @@ constexpr MessageDef kMessages[kNumMessages] = {
 };
 static_assert(kNumHealthBits <= 16, "Health signal is 16 bits");
 
-const SignalDef& sig(Message m, std::size_t i) { return kMessages[static_cast<int>(m)].signals[i]; }
-
-std::uint64_t mask(std::uint8_t len) { return len >= 64 ? ~0ull : (1ull << len) - 1ull; }
+constexpr std::uint64_t mask(std::uint8_t len) { return len >= 64 ? ~0ull : (1ull << len) - 1ull; }
 
 // Round half away from zero (= llround) for |r| < 2^52, inline: the codec
 // rounds 6 values per tick and the libm call dominated its cost.
 // (r - trunc(r) is exact there, so no double-rounding at .49999...)
-std::int64_t round_i64(double r) {
+constexpr std::int64_t round_i64(double r) {
   auto i = static_cast<std::int64_t>(r);
   const double frac = r - static_cast<double>(i);
   if (frac >= 0.5) ++i;
@@ -82,74 +82,41 @@ std::int64_t round_i64(double r) {
   return i;
 }
 
-std::int64_t raw_limit(const SignalDef& s, double phys) { return round_i64((phys - s.offset) / s.factor); }
+constexpr std::int64_t raw_limit(const SignalDef& s, double phys) { return round_i64((phys - s.offset) / s.factor); }
 
-std::uint64_t to_bits(const SignalDef& s, std::int64_t raw) {
+constexpr std::uint64_t to_bits(const SignalDef& s, std::int64_t raw) {
   return static_cast<std::uint64_t>(raw) & mask(s.length);
 }
 
 // NaN marker: the most negative raw for signed signals, all ones for unsigned.
-std::uint64_t nan_raw(const SignalDef& s) {
+constexpr std::uint64_t nan_raw(const SignalDef& s) {
   return s.is_signed ? (1ull << (s.length - 1)) : mask(s.length);
 }
 
-bool is_nan_raw(const SignalDef& s, std::uint64_t raw) { return raw == nan_raw(s); }
-
-std::size_t finish(Message m, std::uint8_t* buf) {
-  const MessageDef& d = kMessages[static_cast<int>(m)];
-  if (d.data_id != 0) buf[d.dlc - 1] = crc8(d.data_id, buf, d.dlc - 1u);
-  return d.dlc;
+// The conversions proper, shared by the public phys_to_raw/raw_to_phys (any
+// signal) and the per-message encoders/decoders below, which inline them with
+// the signal (and its raw limits lo/hi) known at compile time.
+[[gnu::always_inline]] inline std::uint64_t phys_to_raw_in(const SignalDef& s, std::int64_t lo, std::int64_t hi,
+                                                           double phys) {
+  if (std::isnan(phys)) return to_bits(s, lo);
+  const double r = (phys - s.offset) / s.factor;
+  // Compare in double before converting so huge values cannot overflow the conversion.
+  if (r <= static_cast<double>(lo)) return to_bits(s, lo);
+  if (r >= static_cast<double>(hi)) return to_bits(s, hi);
+  std::int64_t v = round_i64(r);
+  return to_bits(s, v < lo ? lo : (v > hi ? hi : v));
 }
 
-DecodeStatus check(Message m, const std::uint8_t* buf, std::size_t len) {
-  const MessageDef& d = kMessages[static_cast<int>(m)];
-  if (buf == nullptr || len != d.dlc) return DecodeStatus::kBadLength;
-  if (d.data_id != 0 && buf[d.dlc - 1] != crc8(d.data_id, buf, d.dlc - 1u)) return DecodeStatus::kBadCrc;
-  return DecodeStatus::kOk;
-}
-
-bool prepare(Message m, std::uint8_t* buf, std::size_t cap) {
-  const MessageDef& d = kMessages[static_cast<int>(m)];
-  if (buf == nullptr || cap < d.dlc) return false;
-  for (std::size_t i = 0; i < d.dlc; ++i) buf[i] = 0;
-  return true;
-}
-
-double phys_or_nan(const SignalDef& s, std::uint64_t raw) {
-  return is_nan_raw(s, raw) ? std::nan("") : raw_to_phys(s, raw);
-}
-
-std::uint64_t raw_or_nan(const SignalDef& s, double v) {
-  return std::isnan(v) ? nan_raw(s) : phys_to_raw(s, v);
-}
-
-// Encoder accumulator: the signals of one frame are OR-ed into a 64-bit word
-// (prepare() zeroed the buffer; signals never overlap) and stored once, so
-// an encode costs a few instructions per signal. A signal beyond bit 63
-// (none in bins.dbc) goes through put_raw directly.
-struct Packer {
-  std::uint8_t* buf;
-  std::uint64_t w = 0;
-  void put(const SignalDef& s, std::uint64_t raw) {
-    if (s.start_bit + s.length <= 64u) w |= (raw & mask(s.length)) << s.start_bit;
-    else put_raw(buf, s, raw);
+[[gnu::always_inline]] inline double raw_to_phys_in(const SignalDef& s, std::uint64_t raw) {
+  std::int64_t v = static_cast<std::int64_t>(raw & mask(s.length));
+  if (s.is_signed && s.length < 64 && ((raw >> (s.length - 1)) & 1u) != 0) {
+    v -= static_cast<std::int64_t>(1ull << s.length);
   }
-  std::size_t done(Message m) {
-    const MessageDef& d = kMessages[static_cast<int>(m)];
-    for (std::size_t i = 0; i < d.dlc; ++i) buf[i] = static_cast<std::uint8_t>(buf[i] | ((w >> (8 * i)) & 0xFFu));
-    return finish(m, buf);
-  }
-};
+  return static_cast<double>(v) * s.factor + s.offset;
+}
 
-std::uint32_t sat16(std::uint32_t v) { return v > 0xFFFFu ? 0xFFFFu : v; }
-
-}  // namespace
-
-const MessageDef& message_def(Message m) { return kMessages[static_cast<int>(m)]; }
-
-namespace {
-// CRC-8/SAE-J1850 table (poly 0x1D): one lookup per byte instead of 8 shifts
-// (the codec runs 5 CRCs per tick; see tests/perf/tick_cost.py).
+// CRC-8/SAE-J1850 table (poly 0x1D), built at compile time: one lookup per
+// byte instead of 8 shifts.
 constexpr std::array<std::uint8_t, 256> make_crc_table() {
   std::array<std::uint8_t, 256> t{};
   for (unsigned i = 0; i < 256; ++i) {
@@ -162,7 +129,117 @@ constexpr std::array<std::uint8_t, 256> make_crc_table() {
   return t;
 }
 constexpr std::array<std::uint8_t, 256> kCrcTable = make_crc_table();
+
+// --- Fixed-layout frame access --------------------------------------------------------
+// Every message's layout is a compile-time constant (the tables above), so the
+// per-message encoders/decoders are instantiated per signal: shifts, masks,
+// raw limits and the NaN marker fold to constants, a frame is one 64-bit word
+// (byte i = bits 8i..8i+7, the protocol's Intel order) stored or loaded once,
+// and the CRC runs over that word with a fixed trip count. Results are those
+// of the generic get_raw/put_raw/phys_to_raw/raw_to_phys (tests/protocol
+// checks the two against each other).
+template <Message M>
+constexpr const MessageDef& mdef() { return kMessages[static_cast<int>(M)]; }
+
+template <Message M, std::size_t I>
+constexpr const SignalDef& sdef() {
+  static_assert(I < mdef<M>().num_signals);
+  constexpr const SignalDef& s = mdef<M>().signals[I];
+  static_assert(s.length > 0 && s.start_bit + s.length <= 8u * mdef<M>().dlc, "signal inside the frame");
+  return s;
+}
+
+// CRC over data_id then bytes 0..N-1 of the frame word (unrolled: a fold
+// over the byte indices, as -O2 keeps short loops rolled).
+template <std::size_t... I>
+std::uint8_t crc8_word_bytes(std::uint8_t data_id, std::uint64_t w, std::index_sequence<I...>) {
+  std::uint8_t crc = kCrcTable[static_cast<std::uint8_t>(0xFFu ^ data_id)];
+  ((crc = kCrcTable[static_cast<std::uint8_t>(crc ^ static_cast<std::uint8_t>(w >> (8 * I)))]), ...);
+  return static_cast<std::uint8_t>(crc ^ 0xFFu);
+}
+template <std::size_t N>
+std::uint8_t crc8_word(std::uint8_t data_id, std::uint64_t w) {
+  return crc8_word_bytes(data_id, w, std::make_index_sequence<N>{});
+}
+
+// The first n bytes of a frame <-> the word (byte i = bits 8i..8i+7): a plain
+// copy on little-endian targets (all the project's), byte-wise otherwise.
+void word_to_bytes(std::uint64_t w, std::uint8_t* buf, std::size_t n) {
+  if constexpr (std::endian::native == std::endian::little) {
+    std::memcpy(buf, &w, n);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) buf[i] = static_cast<std::uint8_t>(w >> (8 * i));
+  }
+}
+std::uint64_t bytes_to_word(const std::uint8_t* buf, std::size_t n) {
+  std::uint64_t w = 0;
+  if constexpr (std::endian::native == std::endian::little) {
+    std::memcpy(&w, buf, n);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) w |= static_cast<std::uint64_t>(buf[i]) << (8 * i);
+  }
+  return w;
+}
+
+// Raw integer value placed at the signal's position (masked to its length).
+template <Message M, std::size_t I>
+std::uint64_t put_int(std::uint64_t raw) {
+  constexpr const SignalDef& s = sdef<M, I>();
+  return (raw & mask(s.length)) << s.start_bit;
+}
+
+// Physical value placed at the signal's position; NaN -> the NaN marker.
+template <Message M, std::size_t I>
+std::uint64_t put_phys(double v) {
+  constexpr const SignalDef& s = sdef<M, I>();
+  constexpr std::int64_t lo = raw_limit(s, s.min), hi = raw_limit(s, s.max);
+  return put_int<M, I>(std::isnan(v) ? nan_raw(s) : phys_to_raw_in(s, lo, hi, v));
+}
+
+template <Message M, std::size_t I>
+std::uint64_t get_int(std::uint64_t w) {
+  constexpr const SignalDef& s = sdef<M, I>();
+  return (w >> s.start_bit) & mask(s.length);
+}
+
+template <Message M, std::size_t I>
+double get_phys(std::uint64_t w) {
+  constexpr const SignalDef& s = sdef<M, I>();
+  const std::uint64_t raw = get_int<M, I>(w);
+  return raw == nan_raw(s) ? std::nan("") : raw_to_phys_in(s, raw);
+}
+
+// Writes the frame's DLC bytes of w (the CRC byte, if any, computed over the
+// others) and returns the DLC; 0 (buffer untouched) if it does not fit.
+template <Message M>
+std::size_t store(std::uint64_t w, std::uint8_t* buf, std::size_t cap) {
+  constexpr const MessageDef& d = mdef<M>();
+  if (buf == nullptr || cap < d.dlc) return 0;
+  if constexpr (d.data_id != 0) {
+    const std::uint64_t crc_mask = 0xFFull << (8 * (d.dlc - 1u));
+    w = (w & ~crc_mask) | (static_cast<std::uint64_t>(crc8_word<d.dlc - 1u>(d.data_id, w)) << (8 * (d.dlc - 1u)));
+  }
+  word_to_bytes(w, buf, d.dlc);
+  return d.dlc;
+}
+
+// Length and CRC check, then the frame as one word.
+template <Message M>
+DecodeStatus load(const std::uint8_t* buf, std::size_t len, std::uint64_t& w) {
+  constexpr const MessageDef& d = mdef<M>();
+  if (buf == nullptr || len != d.dlc) return DecodeStatus::kBadLength;
+  w = bytes_to_word(buf, d.dlc);
+  if constexpr (d.data_id != 0) {
+    if (buf[d.dlc - 1] != crc8_word<d.dlc - 1u>(d.data_id, w)) return DecodeStatus::kBadCrc;
+  }
+  return DecodeStatus::kOk;
+}
+
+std::uint32_t sat16(std::uint32_t v) { return v > 0xFFFFu ? 0xFFFFu : v; }
+
 }  // namespace
+
+const MessageDef& message_def(Message m) { return kMessages[static_cast<int>(m)]; }
 
 std::uint8_t crc8(std::uint8_t data_id, const std::uint8_t* bytes, std::size_t n) {
   std::uint8_t crc = kCrcTable[static_cast<std::uint8_t>(0xFFu ^ data_id)];
@@ -217,132 +294,117 @@ void put_raw(std::uint8_t* buf, const SignalDef& s, std::uint64_t raw) {
 }
 
 std::uint64_t phys_to_raw(const SignalDef& s, double phys) {
-  const std::int64_t lo = raw_limit(s, s.min), hi = raw_limit(s, s.max);
-  if (std::isnan(phys)) return to_bits(s, lo);
-  const double r = (phys - s.offset) / s.factor;
-  // Compare in double before converting so huge values cannot overflow the conversion.
-  if (r <= static_cast<double>(lo)) return to_bits(s, lo);
-  if (r >= static_cast<double>(hi)) return to_bits(s, hi);
-  std::int64_t v = round_i64(r);
-  return to_bits(s, v < lo ? lo : (v > hi ? hi : v));
+  return phys_to_raw_in(s, raw_limit(s, s.min), raw_limit(s, s.max), phys);
 }
 
-double raw_to_phys(const SignalDef& s, std::uint64_t raw) {
-  std::int64_t v = static_cast<std::int64_t>(raw & mask(s.length));
-  if (s.is_signed && s.length < 64 && ((raw >> (s.length - 1)) & 1u) != 0) {
-    v -= static_cast<std::int64_t>(1ull << s.length);
-  }
-  return static_cast<double>(v) * s.factor + s.offset;
-}
+double raw_to_phys(const SignalDef& s, std::uint64_t raw) { return raw_to_phys_in(s, raw); }
 
 std::size_t encode_gyro(const GyroPayload& in, std::uint8_t* buf, std::size_t cap) {
-  if (!prepare(Message::kGyro, buf, cap)) return 0;
-  Packer pk{buf};
-  for (std::size_t a = 0; a < 3; ++a) pk.put(sig(Message::kGyro, a), raw_or_nan(sig(Message::kGyro, a), in.rate_dps[a]));
-  pk.put(sig(Message::kGyro, 3), in.seq);
-  return pk.done(Message::kGyro);
+  constexpr Message M = Message::kGyro;
+  return store<M>(put_phys<M, 0>(in.rate_dps[0]) | put_phys<M, 1>(in.rate_dps[1]) | put_phys<M, 2>(in.rate_dps[2]) |
+                      put_int<M, 3>(in.seq),
+                  buf, cap);
 }
 
 DecodeStatus decode_gyro(const std::uint8_t* buf, std::size_t len, GyroPayload& out) {
-  const DecodeStatus st = check(Message::kGyro, buf, len);
+  constexpr Message M = Message::kGyro;
+  std::uint64_t w = 0;
+  const DecodeStatus st = load<M>(buf, len, w);
   if (st != DecodeStatus::kOk) return st;
-  for (std::size_t a = 0; a < 3; ++a) {
-    out.rate_dps[a] = phys_or_nan(sig(Message::kGyro, a), get_raw(buf, sig(Message::kGyro, a)));
-  }
-  out.seq = static_cast<std::uint8_t>(get_raw(buf, sig(Message::kGyro, 3)));
+  out.rate_dps = {get_phys<M, 0>(w), get_phys<M, 1>(w), get_phys<M, 2>(w)};
+  out.seq = static_cast<std::uint8_t>(get_int<M, 3>(w));
   return DecodeStatus::kOk;
 }
 
 std::size_t encode_rate(const EstimatePayload& in, std::uint8_t* buf, std::size_t cap) {
-  if (!prepare(Message::kRate, buf, cap)) return 0;
-  Packer pk{buf};
-  for (std::size_t a = 0; a < 3; ++a) pk.put(sig(Message::kRate, a), raw_or_nan(sig(Message::kRate, a), in.rate_dps[a]));
-  pk.put(sig(Message::kRate, 3), in.counter & 0xFu);
-  return pk.done(Message::kRate);
+  constexpr Message M = Message::kRate;
+  return store<M>(put_phys<M, 0>(in.rate_dps[0]) | put_phys<M, 1>(in.rate_dps[1]) | put_phys<M, 2>(in.rate_dps[2]) |
+                      put_int<M, 3>(in.counter & 0xFu),
+                  buf, cap);
 }
 
 std::size_t encode_sigma(const EstimatePayload& in, std::uint8_t* buf, std::size_t cap) {
-  if (!prepare(Message::kSigma, buf, cap)) return 0;
-  Packer pk{buf};
-  for (std::size_t a = 0; a < 3; ++a) pk.put(sig(Message::kSigma, a), raw_or_nan(sig(Message::kSigma, a), in.sigma_dps[a]));
-  pk.put(sig(Message::kSigma, 3), in.counter & 0xFu);
-  pk.put(sig(Message::kSigma, 4), in.valid ? 1u : 0u);
-  return pk.done(Message::kSigma);
+  constexpr Message M = Message::kSigma;
+  return store<M>(put_phys<M, 0>(in.sigma_dps[0]) | put_phys<M, 1>(in.sigma_dps[1]) |
+                      put_phys<M, 2>(in.sigma_dps[2]) | put_int<M, 3>(in.counter & 0xFu) |
+                      put_int<M, 4>(in.valid ? 1u : 0u),
+                  buf, cap);
 }
 
 DecodeStatus decode_rate(const std::uint8_t* buf, std::size_t len, EstimatePayload& out) {
-  const DecodeStatus st = check(Message::kRate, buf, len);
+  constexpr Message M = Message::kRate;
+  std::uint64_t w = 0;
+  const DecodeStatus st = load<M>(buf, len, w);
   if (st != DecodeStatus::kOk) return st;
-  for (std::size_t a = 0; a < 3; ++a) out.rate_dps[a] = phys_or_nan(sig(Message::kRate, a), get_raw(buf, sig(Message::kRate, a)));
-  out.counter = static_cast<std::uint8_t>(get_raw(buf, sig(Message::kRate, 3)));
+  out.rate_dps = {get_phys<M, 0>(w), get_phys<M, 1>(w), get_phys<M, 2>(w)};
+  out.counter = static_cast<std::uint8_t>(get_int<M, 3>(w));
   return DecodeStatus::kOk;
 }
 
 DecodeStatus decode_sigma(const std::uint8_t* buf, std::size_t len, EstimatePayload& out) {
-  const DecodeStatus st = check(Message::kSigma, buf, len);
+  constexpr Message M = Message::kSigma;
+  std::uint64_t w = 0;
+  const DecodeStatus st = load<M>(buf, len, w);
   if (st != DecodeStatus::kOk) return st;
-  for (std::size_t a = 0; a < 3; ++a) out.sigma_dps[a] = phys_or_nan(sig(Message::kSigma, a), get_raw(buf, sig(Message::kSigma, a)));
-  out.counter = static_cast<std::uint8_t>(get_raw(buf, sig(Message::kSigma, 3)));
-  out.valid = get_raw(buf, sig(Message::kSigma, 4)) != 0;
+  out.sigma_dps = {get_phys<M, 0>(w), get_phys<M, 1>(w), get_phys<M, 2>(w)};
+  out.counter = static_cast<std::uint8_t>(get_int<M, 3>(w));
+  out.valid = get_int<M, 4>(w) != 0;
   return DecodeStatus::kOk;
 }
 
 std::size_t encode_status(const StatusPayload& in, std::uint8_t* buf, std::size_t cap) {
-  if (!prepare(Message::kStatus, buf, cap)) return 0;
-  Packer pk{buf};
-  pk.put(sig(Message::kStatus, 0), in.mode & 0xFu);
-  pk.put(sig(Message::kStatus, 1), in.counter & 0xFu);
-  pk.put(sig(Message::kStatus, 2), in.health);
-  pk.put(sig(Message::kStatus, 3), in.visibility);
-  return pk.done(Message::kStatus);
+  constexpr Message M = Message::kStatus;
+  return store<M>(put_int<M, 0>(in.mode & 0xFu) | put_int<M, 1>(in.counter & 0xFu) | put_int<M, 2>(in.health) |
+                      put_int<M, 3>(in.visibility),
+                  buf, cap);
 }
 
 DecodeStatus decode_status(const std::uint8_t* buf, std::size_t len, StatusPayload& out) {
-  const DecodeStatus st = check(Message::kStatus, buf, len);
+  constexpr Message M = Message::kStatus;
+  std::uint64_t w = 0;
+  const DecodeStatus st = load<M>(buf, len, w);
   if (st != DecodeStatus::kOk) return st;
-  out.mode = static_cast<std::uint8_t>(get_raw(buf, sig(Message::kStatus, 0)));
-  out.counter = static_cast<std::uint8_t>(get_raw(buf, sig(Message::kStatus, 1)));
-  out.health = static_cast<std::uint16_t>(get_raw(buf, sig(Message::kStatus, 2)));
-  out.visibility = static_cast<std::uint32_t>(get_raw(buf, sig(Message::kStatus, 3)));
+  out.mode = static_cast<std::uint8_t>(get_int<M, 0>(w));
+  out.counter = static_cast<std::uint8_t>(get_int<M, 1>(w));
+  out.health = static_cast<std::uint16_t>(get_int<M, 2>(w));
+  out.visibility = static_cast<std::uint32_t>(get_int<M, 3>(w));
   return DecodeStatus::kOk;
 }
 
 std::size_t encode_counters(const CountersPayload& in, std::uint8_t* buf, std::size_t cap) {
-  if (!prepare(Message::kCounters, buf, cap)) return 0;
-  Packer pk{buf};
-  pk.put(sig(Message::kCounters, 0), sat16(in.slips));
-  pk.put(sig(Message::kCounters, 1), sat16(in.overruns));
-  pk.put(sig(Message::kCounters, 2), sat16(in.rejected_samples));
-  pk.put(sig(Message::kCounters, 3), sat16(in.dropped_frames));
-  return pk.done(Message::kCounters);
+  constexpr Message M = Message::kCounters;
+  return store<M>(put_int<M, 0>(sat16(in.slips)) | put_int<M, 1>(sat16(in.overruns)) |
+                      put_int<M, 2>(sat16(in.rejected_samples)) | put_int<M, 3>(sat16(in.dropped_frames)),
+                  buf, cap);
 }
 
 DecodeStatus decode_counters(const std::uint8_t* buf, std::size_t len, CountersPayload& out) {
-  const DecodeStatus st = check(Message::kCounters, buf, len);
+  constexpr Message M = Message::kCounters;
+  std::uint64_t w = 0;
+  const DecodeStatus st = load<M>(buf, len, w);
   if (st != DecodeStatus::kOk) return st;
-  out.slips = static_cast<std::uint32_t>(get_raw(buf, sig(Message::kCounters, 0)));
-  out.overruns = static_cast<std::uint32_t>(get_raw(buf, sig(Message::kCounters, 1)));
-  out.rejected_samples = static_cast<std::uint32_t>(get_raw(buf, sig(Message::kCounters, 2)));
-  out.dropped_frames = static_cast<std::uint32_t>(get_raw(buf, sig(Message::kCounters, 3)));
+  out.slips = static_cast<std::uint32_t>(get_int<M, 0>(w));
+  out.overruns = static_cast<std::uint32_t>(get_int<M, 1>(w));
+  out.rejected_samples = static_cast<std::uint32_t>(get_int<M, 2>(w));
+  out.dropped_frames = static_cast<std::uint32_t>(get_int<M, 3>(w));
   return DecodeStatus::kOk;
 }
 
 std::size_t encode_command(hal::Command cmd, std::uint8_t* buf, std::size_t cap) {
-  if (!prepare(Message::kCommand, buf, cap)) return 0;
-  Packer pk{buf};
+  constexpr Message M = Message::kCommand;
   const auto code = static_cast<std::uint8_t>(cmd);
-  pk.put(sig(Message::kCommand, 0), code);
-  pk.put(sig(Message::kCommand, 1), kCommandKey);
-  pk.put(sig(Message::kCommand, 2), static_cast<std::uint8_t>(~code));
-  return pk.done(Message::kCommand);
+  return store<M>(put_int<M, 0>(code) | put_int<M, 1>(kCommandKey) | put_int<M, 2>(static_cast<std::uint8_t>(~code)),
+                  buf, cap);
 }
 
 DecodeStatus decode_command(const std::uint8_t* buf, std::size_t len, hal::Command& out) {
-  const DecodeStatus st = check(Message::kCommand, buf, len);
+  constexpr Message M = Message::kCommand;
+  std::uint64_t w = 0;
+  const DecodeStatus st = load<M>(buf, len, w);
   if (st != DecodeStatus::kOk) return st;
-  const auto code = static_cast<std::uint8_t>(get_raw(buf, sig(Message::kCommand, 0)));
-  const auto key = get_raw(buf, sig(Message::kCommand, 1));
-  const auto inv = get_raw(buf, sig(Message::kCommand, 2));
+  const auto code = static_cast<std::uint8_t>(get_int<M, 0>(w));
+  const auto key = get_int<M, 1>(w);
+  const auto inv = get_int<M, 2>(w);
   if (key != kCommandKey || inv != static_cast<std::uint8_t>(~code)) return DecodeStatus::kBadKey;
   if (code != static_cast<std::uint8_t>(hal::Command::kLiftoff) &&
       code != static_cast<std::uint8_t>(hal::Command::kResetToAlign)) {

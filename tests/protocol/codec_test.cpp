@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "bins/protocol/codec.hpp"
 
@@ -195,4 +198,178 @@ TEST(Codec, RandomInputIsSafe) {
   }
   // Only len == 8 (1/17 of the cases) can pass, then ~1/256 of them.
   EXPECT_LT(accepted, n / 17 / 256 * 3 + 5);
+}
+
+// The per-message encoders/decoders are compile-time specialisations of the
+// generic signal primitives (get_raw/put_raw/phys_to_raw/raw_to_phys, crc8):
+// they must agree with them bit for bit on any value, including rounding
+// ties, the range limits, NaN, infinities and signed zeros.
+namespace {
+std::uint64_t nan_marker(const pr::SignalDef& s) {
+  return s.is_signed ? (1ull << (s.length - 1)) : (s.length >= 64 ? ~0ull : (1ull << s.length) - 1);
+}
+// Frame of message m built with the generic primitives from per-signal raws.
+pr::Payload generic_frame(pr::Message m, const std::vector<std::uint64_t>& raws) {
+  const auto& d = pr::message_def(m);
+  pr::Payload b{};
+  for (std::size_t i = 0; i < raws.size(); ++i) pr::put_raw(b.data(), d.signals[i], raws[i]);
+  if (d.data_id != 0) b[d.dlc - 1u] = pr::crc8(d.data_id, b.data(), d.dlc - 1u);
+  return b;
+}
+std::uint64_t generic_raw(const pr::SignalDef& s, double v) {
+  return std::isnan(v) ? nan_marker(s) : pr::phys_to_raw(s, v);
+}
+double generic_phys(const pr::SignalDef& s, const std::uint8_t* b) {
+  const std::uint64_t raw = pr::get_raw(b, s);
+  return raw == nan_marker(s) ? std::nan("") : pr::raw_to_phys(s, raw);
+}
+bool same_double(double a, double b) {
+  return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0;
+}
+// Values around every interesting point of a signal: random over twice its
+// range, exact rounding ties, the limits, and the special values.
+std::vector<double> probe_values(const pr::SignalDef& s, std::mt19937_64& rng) {
+  std::vector<double> v = {0.0, -0.0, s.min, s.max, s.min - s.factor, s.max + s.factor, 1e300, -1e300,
+                           std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                           std::nan(""), s.factor * 0.5, -s.factor * 0.5, s.factor * 1.5, -s.factor * 2.5};
+  std::uniform_real_distribution<double> u(2 * s.min - 1.0, 2 * s.max + 1.0);
+  std::uniform_int_distribution<int> k(-70000, 70000);
+  for (int i = 0; i < 3000; ++i) {
+    v.push_back(u(rng));
+    v.push_back((k(rng) + 0.5) * s.factor + s.offset);
+  }
+  return v;
+}
+}  // namespace
+
+TEST(Codec, EncodersAgreeWithTheGenericPrimitives) {
+  std::mt19937_64 rng(11);
+  const auto& gd = pr::message_def(pr::Message::kGyro);
+  const auto& rd = pr::message_def(pr::Message::kRate);
+  const auto& sd = pr::message_def(pr::Message::kSigma);
+  int checked = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto gv = probe_values(gd.signals[axis], rng);
+    const auto rv = probe_values(rd.signals[axis], rng);
+    const auto sv = probe_values(sd.signals[axis], rng);
+    for (std::size_t i = 0; i < gv.size(); ++i) {
+      pr::GyroPayload g;
+      g.rate_dps = {gv[i], gv[(i * 7) % gv.size()], gv[(i * 13) % gv.size()]};
+      g.rate_dps[static_cast<std::size_t>(axis)] = gv[i];
+      g.seq = static_cast<std::uint8_t>(i);
+      pr::Payload b{};
+      ASSERT_EQ(pr::encode_gyro(g, b.data(), b.size()), 8u);
+      std::vector<std::uint64_t> raws;
+      for (int a = 0; a < 3; ++a) raws.push_back(generic_raw(gd.signals[a], g.rate_dps[static_cast<std::size_t>(a)]));
+      raws.push_back(g.seq);
+      ASSERT_EQ(b, generic_frame(pr::Message::kGyro, raws)) << "gyro value " << gv[i];
+
+      pr::EstimatePayload e;
+      e.rate_dps = {rv[i], rv[(i * 5) % rv.size()], rv[(i * 11) % rv.size()]};
+      e.sigma_dps = {sv[i], sv[(i * 3) % sv.size()], sv[(i * 17) % sv.size()]};
+      e.counter = static_cast<std::uint8_t>(i);  // bits above 4 are dropped
+      e.valid = (i & 1u) != 0;
+      ASSERT_EQ(pr::encode_rate(e, b.data(), b.size()), 8u);
+      raws.clear();
+      for (int a = 0; a < 3; ++a) raws.push_back(generic_raw(rd.signals[a], e.rate_dps[static_cast<std::size_t>(a)]));
+      raws.push_back(e.counter & 0xFu);
+      ASSERT_EQ(b, generic_frame(pr::Message::kRate, raws)) << "rate value " << rv[i];
+      ASSERT_EQ(pr::encode_sigma(e, b.data(), b.size()), 8u);
+      raws.clear();
+      for (int a = 0; a < 3; ++a) raws.push_back(generic_raw(sd.signals[a], e.sigma_dps[static_cast<std::size_t>(a)]));
+      raws.push_back(e.counter & 0xFu);
+      raws.push_back(e.valid ? 1u : 0u);
+      ASSERT_EQ(b, generic_frame(pr::Message::kSigma, raws)) << "sigma value " << sv[i];
+      ++checked;
+    }
+  }
+  std::uniform_int_distribution<std::uint32_t> u32;
+  for (int i = 0; i < 5000; ++i) {
+    pr::StatusPayload st{static_cast<std::uint8_t>(u32(rng)), static_cast<std::uint8_t>(u32(rng)),
+                         static_cast<std::uint16_t>(u32(rng)), u32(rng)};
+    pr::Payload b{};
+    ASSERT_EQ(pr::encode_status(st, b.data(), b.size()), 8u);
+    ASSERT_EQ(b, generic_frame(pr::Message::kStatus, {st.mode & 0xFu, st.counter & 0xFu, st.health, st.visibility}));
+    pr::CountersPayload c{u32(rng) >> (u32(rng) % 32), u32(rng) >> 15, u32(rng) >> 16, u32(rng) >> (u32(rng) % 32)};
+    auto sat = [](std::uint32_t v) -> std::uint64_t { return v > 0xFFFFu ? 0xFFFFu : v; };
+    ASSERT_EQ(pr::encode_counters(c, b.data(), b.size()), 8u);
+    ASSERT_EQ(b, generic_frame(pr::Message::kCounters,
+                               {sat(c.slips), sat(c.overruns), sat(c.rejected_samples), sat(c.dropped_frames)}));
+  }
+  EXPECT_GT(checked, 3 * 6000);
+}
+
+TEST(Codec, DecodersAgreeWithTheGenericPrimitives) {
+  std::mt19937_64 rng(12);
+  int decoded = 0;
+  for (int i = 0; i < 20000; ++i) {
+    pr::Payload b{};
+    const std::uint64_t w = rng();
+    for (std::size_t k = 0; k < 8; ++k) b[k] = static_cast<std::uint8_t>(w >> (8 * k));
+    if (i % 50 == 0) {  // NaN markers on every axis
+      b = {0x00, 0x80, 0x00, 0x80, 0x00, 0x80, b[6], b[7]};
+    }
+    for (pr::Message m : {pr::Message::kGyro, pr::Message::kRate, pr::Message::kSigma, pr::Message::kStatus,
+                          pr::Message::kCounters}) {
+      const auto& d = pr::message_def(m);
+      pr::Payload f = b;
+      if (d.data_id != 0) f[7] = pr::crc8(d.data_id, f.data(), 7);
+      const auto* s = d.signals;
+      switch (m) {
+        case pr::Message::kGyro: {
+          pr::GyroPayload o;
+          ASSERT_EQ(pr::decode_gyro(f.data(), 8, o), pr::DecodeStatus::kOk);
+          for (std::size_t a = 0; a < 3; ++a) ASSERT_TRUE(same_double(o.rate_dps[a], generic_phys(s[a], f.data())));
+          ASSERT_EQ(o.seq, pr::get_raw(f.data(), s[3]));
+          break;
+        }
+        case pr::Message::kRate: {
+          pr::EstimatePayload o;
+          ASSERT_EQ(pr::decode_rate(f.data(), 8, o), pr::DecodeStatus::kOk);
+          for (std::size_t a = 0; a < 3; ++a) ASSERT_TRUE(same_double(o.rate_dps[a], generic_phys(s[a], f.data())));
+          ASSERT_EQ(o.counter, pr::get_raw(f.data(), s[3]));
+          break;
+        }
+        case pr::Message::kSigma: {
+          pr::EstimatePayload o;
+          ASSERT_EQ(pr::decode_sigma(f.data(), 8, o), pr::DecodeStatus::kOk);
+          for (std::size_t a = 0; a < 3; ++a) ASSERT_TRUE(same_double(o.sigma_dps[a], generic_phys(s[a], f.data())));
+          ASSERT_EQ(o.counter, pr::get_raw(f.data(), s[3]));
+          ASSERT_EQ(o.valid, pr::get_raw(f.data(), s[4]) != 0);
+          break;
+        }
+        case pr::Message::kStatus: {
+          pr::StatusPayload o;
+          ASSERT_EQ(pr::decode_status(f.data(), 8, o), pr::DecodeStatus::kOk);
+          ASSERT_EQ(o.mode, pr::get_raw(f.data(), s[0]));
+          ASSERT_EQ(o.counter, pr::get_raw(f.data(), s[1]));
+          ASSERT_EQ(o.health, pr::get_raw(f.data(), s[2]));
+          ASSERT_EQ(o.visibility, pr::get_raw(f.data(), s[3]));
+          break;
+        }
+        default: {
+          pr::CountersPayload o;
+          ASSERT_EQ(pr::decode_counters(f.data(), 8, o), pr::DecodeStatus::kOk);
+          ASSERT_EQ(o.slips, pr::get_raw(f.data(), s[0]));
+          ASSERT_EQ(o.overruns, pr::get_raw(f.data(), s[1]));
+          ASSERT_EQ(o.rejected_samples, pr::get_raw(f.data(), s[2]));
+          ASSERT_EQ(o.dropped_frames, pr::get_raw(f.data(), s[3]));
+          break;
+        }
+      }
+      ++decoded;
+      // A CRC that does not match is refused, whatever the contents.
+      if (d.data_id != 0) {
+        f[7] = static_cast<std::uint8_t>(f[7] ^ (1u + (i % 255)));
+        pr::GyroPayload g;
+        pr::EstimatePayload e;
+        pr::StatusPayload st;
+        const pr::DecodeStatus r = m == pr::Message::kGyro    ? pr::decode_gyro(f.data(), 8, g)
+                                   : m == pr::Message::kSigma ? pr::decode_sigma(f.data(), 8, e)
+                                                              : pr::decode_status(f.data(), 8, st);
+        ASSERT_EQ(r, pr::DecodeStatus::kBadCrc);
+      }
+    }
+  }
+  EXPECT_EQ(decoded, 5 * 20000);
 }
