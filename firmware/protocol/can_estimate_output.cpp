@@ -7,11 +7,9 @@ namespace bins::protocol {
 CanEstimateOutput::CanEstimateOutput(hal::CanIface& bus, const CanParams& params)
     : bus_(bus), p_(params) {}
 
-hal::Status CanEstimateOutput::send(std::uint32_t id, const std::uint8_t* data, std::size_t dlc) {
-  hal::CanFrame f;
+hal::Status CanEstimateOutput::send(hal::CanFrame& f, std::uint32_t id, std::size_t dlc) {
   f.id = id;
   f.dlc = static_cast<std::uint8_t>(dlc);
-  for (std::size_t i = 0; i < dlc; ++i) f.data[i] = data[i];
   const hal::Status st = bus_.send(f);
   switch (st) {
     case hal::Status::kOk: break;
@@ -20,7 +18,6 @@ hal::Status CanEstimateOutput::send(std::uint32_t id, const std::uint8_t* data, 
     case hal::Status::kNoDevice: ++counters_.tx_down; break;
     default: ++counters_.tx_errors; break;
   }
-  counters_.last_errno = bus_.counters().last_errno;
   return st;
 }
 
@@ -42,16 +39,18 @@ hal::Status CanEstimateOutput::publish(const hal::EstimateMessage& msg) {
   c.rejected_samples = msg.rejected_samples;
   c.dropped_frames = msg.dropped_frames;
 
-  Payload buf{};
-  std::size_t n = encode_rate(e, buf.data(), buf.size());
-  hal::Status st = send(p_.rate_id, buf.data(), n);
+  // One frame, encoded in place (every message here fills all 8 data bytes)
+  // and handed to the bus, which copies it.
+  hal::CanFrame f{};
+  auto* d = f.data.data();
+  const std::size_t cap = f.data.size();
+  hal::Status st = send(f, p_.rate_id, encode_rate(e, d, cap));
+  if (st == hal::Status::kOk) st = send(f, p_.sigma_id, encode_sigma(e, d, cap));
+  if (st == hal::Status::kOk) st = send(f, p_.status_id, encode_status(s, d, cap));
+  if (st == hal::Status::kOk) st = send(f, p_.counters_id, encode_counters(c, d, cap));
+  // The bus's errno after this publish's last send (nothing reads it in between).
+  counters_.last_errno = bus_.counters().last_errno;
   if (st != hal::Status::kOk) return st;
-  n = encode_sigma(e, buf.data(), buf.size());
-  if ((st = send(p_.sigma_id, buf.data(), n)) != hal::Status::kOk) return st;
-  n = encode_status(s, buf.data(), buf.size());
-  if ((st = send(p_.status_id, buf.data(), n)) != hal::Status::kOk) return st;
-  n = encode_counters(c, buf.data(), buf.size());
-  if ((st = send(p_.counters_id, buf.data(), n)) != hal::Status::kOk) return st;
   ++counters_.published;
   return hal::Status::kOk;
 }

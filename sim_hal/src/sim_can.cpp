@@ -9,6 +9,10 @@ SimCanBus::SimCanBus(hal::Clock& clock) : clock_(clock) {
 SimCanBus::Port& SimCanBus::port(std::size_t i) {
   Port& p = ports_[i < kMaxPorts ? i : kMaxPorts - 1];
   p.open_ = true;
+  num_open_ = 0;
+  for (Port& q : ports_) {
+    if (q.open_) open_ports_[num_open_++] = &q;
+  }
   return p;
 }
 
@@ -44,8 +48,9 @@ hal::Status SimCanBus::Port::send(const hal::CanFrame& frame) {
   }
   hal::CanFrame f = frame;
   f.t_ns = bus_->clock_.now();
-  for (Port& p : bus_->ports_) {
-    if (&p != this && p.open_) p.deliver(f);
+  for (std::size_t i = 0; i < bus_->num_open_; ++i) {
+    Port* p = bus_->open_ports_[i];
+    if (p != this) p->deliver(f);
   }
   ++c_.tx_frames;
   return hal::Status::kOk;

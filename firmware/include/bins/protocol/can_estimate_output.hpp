@@ -20,7 +20,8 @@ class CanEstimateOutput final : public hal::EstimateOutput {
   const hal::EstimateOutputCounters& counters() const override { return counters_; }
 
  private:
-  hal::Status send(std::uint32_t id, const std::uint8_t* data, std::size_t dlc);
+  // Sends f with the given id and DLC; counts a refusal.
+  hal::Status send(hal::CanFrame& f, std::uint32_t id, std::size_t dlc);
 
   hal::CanIface& bus_;
   CanParams p_;

@@ -54,6 +54,9 @@ class SimCanBus {
   hal::Clock& clock_;
   bool down_ = false;
   std::array<Port, kMaxPorts> ports_{};
+  // The open ports in index order (send() delivers to these, not all kMaxPorts).
+  std::array<Port*, kMaxPorts> open_ports_{};
+  std::size_t num_open_ = 0;
 };
 
 }  // namespace bins::sim
