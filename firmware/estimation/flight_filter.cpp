@@ -11,6 +11,45 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 constexpr std::uint32_t kPdCheckEvery = 250;  // 10 s at 25 Hz
 
 double clampd(double v, double lim) { return std::min(lim, std::max(-lim, v)); }
+
+// Joseph form with consider terms, valid for any gain k:
+//   P+ = A P A^T - (A w) k^T - k (A w)^T + (c + R) k k^T,  A = I - k h^T, w = Pxc wv
+//   Pxc+ = A Pxc - k (h^T Pxc + (Pcc wv)^T)
+// A P A^T is formed as M (I - h k^T), M = P - k (P h)^T, exploiting the rank-1 A.
+// States >= NK have zero gain (consider states in flight): their rows of
+// P, Pxc and x are unchanged, so only rows/columns < NK are formed. NK is a
+// template parameter so each case compiles to straight-line code (the same
+// arithmetic, element by element, as a loop bounded at run time).
+template <int NK, class AxisT>
+void joseph_update(AxisT& a, const Vec3& k, const Vec3& h, const Vec3& w, const Vec3& wv, double ckr, double nu) {
+  double ph[3], mh[3], aw[3], row[3], m[3][3];
+  const double hw = h[0] * w[0] + h[1] * w[1] + h[2] * w[2];
+  for (int j = 0; j < 3; ++j) {
+    ph[j] = a.p(j, 0) * h[0] + a.p(j, 1) * h[1] + a.p(j, 2) * h[2];
+    aw[j] = w[j] - k[j] * hw;
+    row[j] = a.pxc(0, j) * h[0] + a.pxc(1, j) * h[1] + a.pxc(2, j) * h[2] + a.pcc[j] * wv[j];
+  }
+  for (int j = 0; j < NK; ++j) {
+    for (int q = 0; q < 3; ++q) m[j][q] = a.p(j, q) - k[j] * ph[q];
+    mh[j] = m[j][0] * h[0] + m[j][1] * h[1] + m[j][2] * h[2];
+  }
+  for (int j = NK; j < 3; ++j) {
+    for (int q = 0; q < 3; ++q) m[j][q] = a.p(j, q);
+    mh[j] = ph[j];
+  }
+  for (int j = 0; j < 3; ++j) {
+    for (int q = j; q < 3; ++q) {
+      if (j >= NK && q >= NK) continue;
+      const double v = m[j][q] - mh[j] * k[q] - aw[j] * k[q] - k[j] * aw[q] + ckr * k[j] * k[q];
+      a.p(j, q) = v;
+      a.p(q, j) = v;  // symmetric by construction
+    }
+  }
+  for (int j = 0; j < NK; ++j) {
+    for (int q = 0; q < 3; ++q) a.pxc(j, q) -= k[j] * row[q];
+    a.x[j] += k[j] * nu;
+  }
+}
 }  // namespace
 
 FlightFilter::FlightFilter(FilterKind kind)
@@ -357,42 +396,11 @@ StepResult FlightFilter::step(const FilterInput& in) {
     if (skip[ii]) continue;
     Vec3 k = u[ii] / s[ii];
     if (in_flight_ && !params_.update_bias_in_flight) k[kStateBias] = k[kStateDrift] = 0.0;  // consider states
-    // Joseph form with consider terms, valid for any gain k:
-    //   P+ = A P A^T - (A w) k^T - k (A w)^T + (c + R) k k^T,  A = I - k h^T, w = Pxc wv
-    //   Pxc+ = A Pxc - k (h^T Pxc + (Pcc wv)^T)
-    // A P A^T is formed as M (I - h k^T), M = P - k (P h)^T, exploiting the rank-1 A.
-    // States >= nk have zero gain (consider states in flight): their rows of
-    // P, Pxc and x are unchanged, so only rows/columns < nk are formed.
-    const int nk = (in_flight_ && !params_.update_bias_in_flight) ? 1 : kFlightStates;
+    // States >= nk have zero gain (consider states in flight); see joseph_update.
     const Vec3& w = pxw[ii];
-    double ph[3], mh[3], aw[3], row[3], m[3][3];
-    const double hw = h[0] * w[0] + h[1] * w[1] + h[2] * w[2];
-    for (int j = 0; j < 3; ++j) {
-      ph[j] = a.p(j, 0) * h[0] + a.p(j, 1) * h[1] + a.p(j, 2) * h[2];
-      aw[j] = w[j] - k[j] * hw;
-      row[j] = a.pxc(0, j) * h[0] + a.pxc(1, j) * h[1] + a.pxc(2, j) * h[2] + a.pcc[j] * wv[j];
-    }
-    for (int j = 0; j < nk; ++j) {
-      for (int q = 0; q < 3; ++q) m[j][q] = a.p(j, q) - k[j] * ph[q];
-      mh[j] = m[j][0] * h[0] + m[j][1] * h[1] + m[j][2] * h[2];
-    }
-    for (int j = nk; j < 3; ++j) {
-      for (int q = 0; q < 3; ++q) m[j][q] = a.p(j, q);
-      mh[j] = ph[j];
-    }
     const double ckr = cc[ii] + r;
-    for (int j = 0; j < 3; ++j) {
-      for (int q = j; q < 3; ++q) {
-        if (j >= nk && q >= nk) continue;
-        const double v = m[j][q] - mh[j] * k[q] - aw[j] * k[q] - k[j] * aw[q] + ckr * k[j] * k[q];
-        a.p(j, q) = v;
-        a.p(q, j) = v;  // symmetric by construction
-      }
-    }
-    for (int j = 0; j < nk; ++j) {
-      for (int q = 0; q < 3; ++q) a.pxc(j, q) -= k[j] * row[q];
-      a.x[j] += k[j] * nu[ii];
-    }
+    if (in_flight_ && !params_.update_bias_in_flight) joseph_update<1>(a, k, h, w, wv, ckr, nu[ii]);
+    else joseph_update<kFlightStates>(a, k, h, w, wv, ckr, nu[ii]);
     if (glr) a.inc[static_cast<std::size_t>((a.head - 1 + kGlrBuffer) % kGlrBuffer)] = k[kStateRate] * nu[ii];
     bound(a);
   }
