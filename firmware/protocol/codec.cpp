@@ -152,13 +152,13 @@ constexpr const SignalDef& sdef() {
 // CRC over data_id then bytes 0..N-1 of the frame word (unrolled: a fold
 // over the byte indices, as -O2 keeps short loops rolled).
 template <std::size_t... I>
-std::uint8_t crc8_word_bytes(std::uint8_t data_id, std::uint64_t w, std::index_sequence<I...>) {
+[[gnu::always_inline]] inline std::uint8_t crc8_word_bytes(std::uint8_t data_id, std::uint64_t w, std::index_sequence<I...>) {
   std::uint8_t crc = kCrcTable[static_cast<std::uint8_t>(0xFFu ^ data_id)];
   ((crc = kCrcTable[static_cast<std::uint8_t>(crc ^ static_cast<std::uint8_t>(w >> (8 * I)))]), ...);
   return static_cast<std::uint8_t>(crc ^ 0xFFu);
 }
 template <std::size_t N>
-std::uint8_t crc8_word(std::uint8_t data_id, std::uint64_t w) {
+[[gnu::always_inline]] inline std::uint8_t crc8_word(std::uint8_t data_id, std::uint64_t w) {
   return crc8_word_bytes(data_id, w, std::make_index_sequence<N>{});
 }
 
