@@ -10,9 +10,8 @@ endif()
 
 # --- Cost of a tick (issue 6) --------------------------------------------------
 # The same in-memory CAN tick (tick_rig.hpp) counted by callgrind (budget check
-# in CI, deterministic) and timed by Google Benchmark. The issue budget (3000
-# instructions, flight filter) is reported met / NOT MET; CI fails above the
-# regression ceiling (measured 4213 on 2026-12-14 + 7%) until the tick fits.
+# in CI, deterministic) and timed by Google Benchmark. CI fails when the flight
+# filter's tick is over the issue's budget of 3000 instructions (measured 2863).
 add_executable(bins_tick_cost_driver tick_cost_driver.cpp)
 target_link_libraries(bins_tick_cost_driver PRIVATE bins_executive bins_filter_bank bins_protocol
   bins_sim_can bins_sim_hal bins_visibility bins_fw_options)
@@ -23,7 +22,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME perf.tick_cost_callgrind
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tick_cost.py
             --driver $<TARGET_FILE:bins_tick_cost_driver> --valgrind ${BINS_VALGRIND}
-            --out ${CMAKE_CURRENT_BINARY_DIR}/tick_cost --budget-flight 3000 --ceiling-flight 4500)
+            --out ${CMAKE_CURRENT_BINARY_DIR}/tick_cost --budget-flight 3000)
   set_tests_properties(perf.tick_cost_callgrind PROPERTIES LABELS "perf" TIMEOUT 300)
 endif()
 if(BINS_BUILD_BENCHMARKS)

@@ -2,12 +2,24 @@
 """Instructions per steady-state firmware tick, counted by callgrind.
 
 For each filter, runs tick_cost_driver under `valgrind --tool=callgrind` with
-collection toggled on inside bins::Executive::tick() (CAN decode of the gyro
-frame, validation, filter step, visibility flags, CAN encode of the four
-output frames through the sim bus), once with N1 and once with N2 ticks after
-the same warm-up; (I(N2) - I(N1)) / (N2 - N1) cancels start-up and warm-up.
-Prints a Markdown table; exits 1 if the flight filter is over its budget or a
+collection toggled on inside bins::Executive::tick(), once with N1 and once
+with N2 ticks after the same warm-up; (I(N2) - I(N1)) / (N2 - N1) cancels
+start-up and warm-up. Prints a Markdown table; exits 1 if the flight filter's
+tick is over its budget (the issue's 3,000 instructions: the count is
+deterministic for a given build, so the budget is the CI check itself) or a
 driver run was not nominal.
+
+What the count contains (everything executed inside Executive::tick()): the
+sim clock's sleep to the deadline; reading the gyro frame from the sim CAN
+bus and its decode (DLC, CRC, fields), sequence widening and the executive's
+validation; the filter step; the visibility flags lookup and its background
+service call; the encode of the four output frames (rate, sigma, status,
+counters) and their hand-off to the CAN interface (the sim bus's send,
+which stamps and queues each frame for the other port); mode, health and
+counter bookkeeping. What it does not contain (the rig's work, outside
+tick(), see tick_rig.hpp): the simulated sensor's sample (truth and error
+model draws) and the encode of its frame before each tick, and the drain of
+the published frames after it.
 
   /usr/bin/python3 tests/perf/tick_cost.py --driver build/host/tests/perf/bins_tick_cost_driver
 """
@@ -44,23 +56,22 @@ def main():
     ap.add_argument("--n1", type=int, default=200)
     ap.add_argument("--n2", type=int, default=1200)
     ap.add_argument("--budget-flight", type=float, default=3000.0,
-                    help="the issue's budget for the flight filter's tick (reported: met / NOT MET)")
-    ap.add_argument("--ceiling-flight", type=float, default=None,
-                    help="regression ceiling the run fails above (default: the budget)")
+                    help="the issue's budget for the flight filter's tick; the run fails above it")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     rows, ok = [], True
     for kind in FILTERS:
         i1, s1 = count(a.valgrind, a.driver, kind, a.n1, a.out)
         i2, s2 = count(a.valgrind, a.driver, kind, a.n2, a.out)
+        if not (0 < i1 < i2):
+            # e.g. the toggled function was renamed: nothing counted must not pass as "met".
+            raise SystemExit(f"callgrind counted nothing in Executive::tick() ({kind}: {i1}, {i2})")
         per = (i2 - i1) / (a.n2 - a.n1)
         budget = a.budget_flight if kind == "flight" else None
         verdict = "-" if budget is None else ("met" if per <= budget else "NOT MET")
-        if kind == "flight":
-            ceiling = a.ceiling_flight if a.ceiling_flight is not None else a.budget_flight
-            if per > ceiling:
-                ok = False
-                print(f"FAIL: flight tick {per:.1f} instructions > ceiling {ceiling:.0f}", file=sys.stderr)
+        if budget is not None and per > budget:
+            ok = False
+            print(f"FAIL: {kind} tick {per:.1f} instructions > budget {budget:.0f}", file=sys.stderr)
         rows.append((kind, i1, i2, per, budget, verdict))
         print(f"# {s2}", file=sys.stderr)
     print(f"| filter | Ir (N={a.n1}) | Ir (N={a.n2}) | instructions / tick | budget | verdict |")

@@ -42,8 +42,8 @@
 // samples, failing -> correlations dropped; any fix counted in
 // counters().covariance_repairs.
 // Costs: no heap, no exceptions, fixed work per sample (detection adds one
-// bounded 80-sample scan); x86-64 -O3, callgrind: 1340 instructions per
-// flight step, 2169 agnostic (tests/estimation/count_instructions.sh).
+// bounded 80-sample scan); x86-64 -O3, callgrind: 1176 instructions per
+// flight step, 2004 agnostic (tests/estimation/count_instructions.sh).
 //
 // Defaults (FlightFilterParams, measured in tests/estimation/RESULTS.md):
 //   rate_process_noise_dps2 = paper qe, stage_step_* = 0: the filter takes the
