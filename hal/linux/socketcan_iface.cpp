@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 
@@ -18,7 +19,21 @@ namespace bins::hal_linux {
 
 namespace {
 constexpr std::int64_t kNs = 1'000'000'000;
+
+// True when sysfs says the interface does not exist. Asked before any
+// interface ioctl: SIOCGIFINDEX/SIOCGIFFLAGS on a missing interface make the
+// kernel try to load a module for that name (dev_load -> request_module, for
+// a caller with CAP_NET_ADMIN), i.e. wait for a modprobe run: 0.1-0.7 s per
+// reopen attempt measured in UML (vcan.fault_campaign, row "delete"), a
+// stalled loop. access() on sysfs never loads anything. Without sysfs the
+// ioctls decide, as before.
+bool iface_absent(const char* name) {
+  if (std::strchr(name, '/') != nullptr || ::access("/sys/class/net", F_OK) != 0) return false;
+  char path[64];
+  std::snprintf(path, sizeof path, "/sys/class/net/%.*s", IFNAMSIZ - 1, name);
+  return ::access(path, F_OK) != 0 && errno == ENOENT;
 }
+}  // namespace
 
 SocketCanIface::SocketCanIface(hal::Clock& clock, const SocketCanConfig& cfg) : clock_(clock), cfg_(cfg) {
   if (cfg.interface != nullptr) std::strncpy(ifname_.data(), cfg.interface, ifname_.size() - 1);
@@ -50,6 +65,10 @@ hal::Status SocketCanIface::open() {
 
 hal::Status SocketCanIface::open_socket() {
   close_socket();
+  if (iface_absent(ifname_.data())) {
+    c_.last_errno = ENODEV;
+    return hal::Status::kNoDevice;
+  }
   const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW);
   if (fd < 0) {
     c_.last_errno = errno;
@@ -126,6 +145,11 @@ bool SocketCanIface::retry_due() {
 // True when the interface is administratively up. A missing interface closes
 // the socket (the reopen path takes over).
 bool SocketCanIface::check_up() {
+  if (iface_absent(ifname_.data())) {
+    c_.last_errno = ENODEV;
+    close_socket();
+    return false;
+  }
   ifreq ifr{};
   std::memcpy(ifr.ifr_name, ifname_.data(), IFNAMSIZ - 1);
   if (::ioctl(fd_, SIOCGIFFLAGS, &ifr) < 0) {

@@ -4,13 +4,19 @@
 // lift-off command at the end of the pad phase, and can inject faults.
 //
 //   --faults SPEC: comma-separated list of
-//     crc:P  dlc:P  gap:P  dup:P  nan:P  sat:P    per-sample probability P
+//     crc:P  dlc:P  gap:P  dup:P  ooo:P  nan:P  sat:P   per-sample probability P
 //     silence:T+L                                no frames for L s from T s
 //     flood:T+L[@FPS]                            unknown-id (0x555) frames at
 //                                                FPS (default 8000 = 1 Mbit/s
 //                                                bus capacity) for L s from T s
-//   (T = time since the first sample, s.) Faults are drawn from their own
-//   random stream seeded by --seed, so a run is reproducible.
+//     crc@N dlc@N gap@N dup@N ooo@N nan@N sat@N  one-shot: sample N only
+//     silence@N+L                                one-shot: samples N..N+L-1 not sent
+//   (T = time since the first sample, s; N = sample index, 0 = first sample;
+//   one-shots may repeat.) ooo = out of order: sample N is held back and sent
+//   right after sample N+1. Random faults are drawn from their own stream
+//   seeded by --seed, so a run is reproducible; one-shots draw nothing. Every
+//   one-shot prints "bins-gyro-sim: inject KIND sample=N seq=S unix_s=T" on
+//   stderr when it takes effect (T = CLOCK_REALTIME, the clock candump uses).
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cmath>
@@ -42,8 +48,17 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
+enum class Kind : std::uint8_t { kCrc, kDlc, kGap, kDup, kOoo, kNan, kSat, kSilence };
+constexpr const char* kKindNames[] = {"crc", "dlc", "gap", "dup", "ooo", "nan", "sat", "silence"};
+
+struct OneShot {
+  Kind kind;
+  std::uint64_t first, count;  // sample indices first .. first+count-1
+};
+
 struct Faults {
-  double crc = 0, dlc = 0, gap = 0, dup = 0, nan = 0, sat = 0;
+  double crc = 0, dlc = 0, gap = 0, dup = 0, ooo = 0, nan = 0, sat = 0;
+  std::vector<OneShot> shots;
   double silence_t = -1, silence_len = 0;
   double flood_t = -1, flood_len = 0, flood_fps = 8000;
 };
@@ -75,11 +90,33 @@ std::string parse_faults(const std::string& spec, Faults& f) {
     if (end == std::string::npos) end = spec.size();
     const std::string item = spec.substr(pos, end - pos);
     pos = end + 1;
+    const auto at = item.find('@');
+    if (at != std::string::npos && item.find(':') == std::string::npos) {
+      const std::string k = item.substr(0, at), v = item.substr(at + 1);
+      int kind = -1;
+      for (int i = 0; i < 8; ++i) if (k == kKindNames[i]) kind = i;
+      if (kind < 0) return "fault '" + item + "': unknown one-shot kind (crc dlc gap dup ooo nan sat silence)";
+      OneShot o{static_cast<Kind>(kind), 0, 1};
+      char* e = nullptr;
+      const std::string n = v.substr(0, v.find('+'));
+      o.first = std::strtoull(n.c_str(), &e, 10);
+      if (n.empty() || *e != '\0') return "fault '" + item + "': expected KIND@N (sample index)";
+      if (o.kind == Kind::kSilence) {
+        if (v.find('+') == std::string::npos) return "fault '" + item + "': expected silence@N+L (L samples)";
+        const std::string l = v.substr(v.find('+') + 1);
+        o.count = std::strtoull(l.c_str(), &e, 10);
+        if (l.empty() || *e != '\0' || o.count == 0) return "fault '" + item + "': expected silence@N+L, L >= 1";
+      } else if (v.find('+') != std::string::npos) {
+        return "fault '" + item + "': only silence takes a length";
+      }
+      f.shots.push_back(o);
+      continue;
+    }
     const auto colon = item.find(':');
-    if (colon == std::string::npos) return "fault '" + item + "': expected KIND:VALUE";
+    if (colon == std::string::npos) return "fault '" + item + "': expected KIND:VALUE or KIND@N";
     const std::string k = item.substr(0, colon), v = item.substr(colon + 1);
     double* prob = k == "crc" ? &f.crc : k == "dlc" ? &f.dlc : k == "gap" ? &f.gap
-                 : k == "dup" ? &f.dup : k == "nan" ? &f.nan : k == "sat" ? &f.sat : nullptr;
+                 : k == "dup" ? &f.dup : k == "ooo" ? &f.ooo : k == "nan" ? &f.nan : k == "sat" ? &f.sat : nullptr;
     if (prob != nullptr) {
       char* e = nullptr;
       *prob = std::strtod(v.c_str(), &e);
@@ -89,14 +126,14 @@ std::string parse_faults(const std::string& spec, Faults& f) {
     } else if (k == "flood") {
       if (!parse_window(v, f.flood_t, f.flood_len, &f.flood_fps)) return "fault '" + item + "': expected flood:T+L[@FPS]";
     } else {
-      return "fault '" + item + "': unknown kind (crc dlc gap dup nan sat silence flood)";
+      return "fault '" + item + "': unknown kind (crc dlc gap dup ooo nan sat silence flood)";
     }
   }
   return "";
 }
 
 struct Stats {
-  unsigned long sent = 0, crc = 0, dlc = 0, gap = 0, dup = 0, nan = 0, sat = 0, silent = 0;
+  unsigned long sent = 0, crc = 0, dlc = 0, gap = 0, dup = 0, ooo = 0, nan = 0, sat = 0, silent = 0;
   unsigned long flood = 0, tx_full = 0, tx_down = 0, commands = 0;
 };
 
@@ -114,7 +151,7 @@ int main(int argc, char** argv) {
   app.add_option("--pad-s", pad_s, "seconds on the pad before lift-off (default: sim.pad_s, 60)");
   app.add_option("--duration-s", duration_s, "seconds in all (default: pad + program end)");
   app.add_option("--truth-out", truth_out, "truth CSV: unix_time_s,flight_time_s,wx_dps,wy_dps,wz_dps");
-  app.add_option("--faults", faults_spec, "faults, e.g. crc:0.01,dlc:0.01,gap:0.01,dup:0.01,nan:0.01,sat:0.01,silence:20+1,flood:30+5@8000");
+  app.add_option("--faults", faults_spec, "faults, e.g. crc:0.01,dlc:0.01,gap:0.01,dup:0.01,ooo:0.01,nan:0.01,sat:0.01,silence:20+1,flood:30+5@8000; one-shots at sample N: crc@N,ooo@N,silence@N+L (see the header)");
   app.add_option("--config", config_path, "TOML config ([sim], [program], [can] ids)")->check(CLI::ExistingFile);
   app.add_flag("--no-liftoff-command", no_liftoff_command, "do not send the lift-off command frame");
   CLI11_PARSE(app, argc, argv);
@@ -216,6 +253,8 @@ int main(int argc, char** argv) {
   const hal::MonoNs t0 = clock.now() + period_ns;
   bool liftoff_sent = no_liftoff_command;
   std::uint8_t seq = 0;
+  hal::CanFrame held;
+  bool have_held = false;
   for (std::uint64_t k = 1; k <= n && g_stop == 0; ++k) {
     const hal::MonoNs deadline = t0 + static_cast<std::int64_t>(k - 1) * period_ns;
     clock.sleep_until(deadline);
@@ -229,25 +268,59 @@ int main(int argc, char** argv) {
       if (send(c)) ++st.commands;
       liftoff_sent = true;
     }
-    const bool silent = faults.silence_t >= 0 && rel_s >= faults.silence_t && rel_s < faults.silence_t + faults.silence_len;
+    const std::uint64_t idx = k - 1;
+    // One-shots: `active` = this sample is in the shot's range; `note` prints
+    // the injection once, at the first sample of the range.
+    auto active = [&](Kind kd) {
+      for (const OneShot& o : faults.shots)
+        if (o.kind == kd && idx >= o.first && idx - o.first < o.count) return true;
+      return false;
+    };
     protocol::GyroPayload g;
     for (int a = 0; a < 3; ++a) g.rate_dps[static_cast<std::size_t>(a)] = ts.measured_dps[a];
     g.seq = seq++;
+    auto note = [&](Kind kd) {
+      for (const OneShot& o : faults.shots) {
+        if (o.kind == kd && o.first == idx) {
+          std::fprintf(stderr, "bins-gyro-sim: inject %s sample=%llu seq=%u unix_s=%.6f\n",
+                       kKindNames[static_cast<int>(kd)], static_cast<unsigned long long>(idx),
+                       static_cast<unsigned>(g.seq), static_cast<double>(clock.utc_now()) / 1e9);
+          return;
+        }
+      }
+    };
+    const bool silent_shot = active(Kind::kSilence);
+    const bool silent = silent_shot ||
+        (faults.silence_t >= 0 && rel_s >= faults.silence_t && rel_s < faults.silence_t + faults.silence_len);
     if (silent) {
       ++st.silent;
-    } else if (faults.gap > 0 && u01(frng) < faults.gap) {
+      if (silent_shot) note(Kind::kSilence);
+    } else if (active(Kind::kGap) || (faults.gap > 0 && u01(frng) < faults.gap)) {
       ++st.gap;  // lost sample: the sequence number is used up, nothing sent
+      note(Kind::kGap);
     } else {
-      if (faults.nan > 0 && u01(frng) < faults.nan) { g.rate_dps[0] = NAN; ++st.nan; }
-      if (faults.sat > 0 && u01(frng) < faults.sat) { g.rate_dps = {1e6, 1e6, 1e6}; ++st.sat; }
+      if (active(Kind::kNan) || (faults.nan > 0 && u01(frng) < faults.nan)) { g.rate_dps[0] = NAN; ++st.nan; note(Kind::kNan); }
+      if (active(Kind::kSat) || (faults.sat > 0 && u01(frng) < faults.sat)) { g.rate_dps = {1e6, 1e6, 1e6}; ++st.sat; note(Kind::kSat); }
       hal::CanFrame f;
       f.id = params.can.gyro_id;
       f.dlc = static_cast<std::uint8_t>(protocol::encode_gyro(g, f.data.data(), 8));
-      if (faults.crc > 0 && u01(frng) < faults.crc) { f.data[7] ^= 0x5A; ++st.crc; }
-      if (faults.dlc > 0 && u01(frng) < faults.dlc) { f.dlc = 7; ++st.dlc; }
-      const bool dup = faults.dup > 0 && u01(frng) < faults.dup;
-      if (send(f)) ++st.sent;
-      if (dup && send(f)) ++st.dup;
+      if (active(Kind::kCrc) || (faults.crc > 0 && u01(frng) < faults.crc)) { f.data[7] ^= 0x5A; ++st.crc; note(Kind::kCrc); }
+      if (active(Kind::kDlc) || (faults.dlc > 0 && u01(frng) < faults.dlc)) { f.dlc = 7; ++st.dlc; note(Kind::kDlc); }
+      const bool dup = active(Kind::kDup) || (faults.dup > 0 && u01(frng) < faults.dup);
+      const bool hold = !have_held && (active(Kind::kOoo) || (faults.ooo > 0 && u01(frng) < faults.ooo));
+      if (hold) {
+        held = f;  // sent right after the next frame: out of order on the bus
+        have_held = true;
+        ++st.ooo;
+        note(Kind::kOoo);
+      } else {
+        if (send(f)) ++st.sent;
+        if (dup && send(f)) { ++st.dup; note(Kind::kDup); }
+        if (have_held && !hold) {
+          if (send(held)) ++st.sent;
+          have_held = false;
+        }
+      }
       if (truth != nullptr) {
         std::fprintf(truth, "%.6f,%.6f,%.9g,%.9g,%.9g\n", static_cast<double>(clock.utc_now()) / 1e9,
                      ts.flight_time_s, ts.truth_dps[0], ts.truth_dps[1], ts.truth_dps[2]);
@@ -272,15 +345,16 @@ int main(int argc, char** argv) {
       }
     }
   }
+  if (have_held && send(held)) ++st.sent;  // the run ended right after an ooo sample
   if (flood_fd >= 0) ::close(flood_fd);
   if (truth != nullptr && std::fclose(truth) != 0) {
     std::perror("bins-gyro-sim: truth CSV");
     return 1;
   }
   std::fprintf(stderr,
-               "bins-gyro-sim: final sent=%lu commands=%lu crc=%lu dlc=%lu gap=%lu dup=%lu nan=%lu sat=%lu "
+               "bins-gyro-sim: final sent=%lu commands=%lu crc=%lu dlc=%lu gap=%lu dup=%lu ooo=%lu nan=%lu sat=%lu "
                "silent=%lu flood=%lu tx_full=%lu tx_down=%lu reopens=%llu\n",
-               st.sent, st.commands, st.crc, st.dlc, st.gap, st.dup, st.nan, st.sat, st.silent, st.flood,
+               st.sent, st.commands, st.crc, st.dlc, st.gap, st.dup, st.ooo, st.nan, st.sat, st.silent, st.flood,
                st.tx_full, st.tx_down, static_cast<unsigned long long>(can.counters().reopens));
   return 0;
 }

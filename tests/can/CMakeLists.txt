@@ -54,3 +54,11 @@ if(NOT CMAKE_CROSSCOMPILING AND BINS_QEMU_AARCH64 AND EXISTS ${PROJECT_SOURCE_DI
   set_tests_properties(vcan.e2e_qemu_aarch64 PROPERTIES LABELS "uml-qemu" TIMEOUT 240 RUN_SERIAL TRUE
     FIXTURES_REQUIRED cross_aarch64-linux-gnu)
 endif()
+
+# Fault campaign (tests/can/fault_campaign.toml: one row per fault class, the
+# README's table): every row a short bins-fw + bins-gyro-sim run in ONE UML
+# boot (~90 s), checked from the firmware's own outputs; a failed row fails.
+add_test(NAME vcan.fault_campaign
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_campaign.sh $<TARGET_FILE_DIR:bins-fw>
+          ${CMAKE_CURRENT_BINARY_DIR}/fault_campaign ${PROJECT_SOURCE_DIR})
+set_tests_properties(vcan.fault_campaign PROPERTIES LABELS "vcan" TIMEOUT 300 RUN_SERIAL TRUE)
