@@ -62,3 +62,15 @@ add_test(NAME vcan.fault_campaign
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_campaign.sh $<TARGET_FILE_DIR:bins-fw>
           ${CMAKE_CURRENT_BINARY_DIR}/fault_campaign ${PROJECT_SOURCE_DIR})
 set_tests_properties(vcan.fault_campaign PROPERTIES LABELS "vcan" TIMEOUT 300 RUN_SERIAL TRUE)
+
+# Soak (label soak, not vcan): bins-fw + bins-gyro-sim on vcan0 for
+# BINS_SOAK_S seconds (CI: 600) with faults sprinkled in, cyclictest beside it,
+# VmRSS / fds sampled from /proc. Not RUN_SERIAL and the highest COST: it starts
+# first and runs beside the builds of the rest of the suite (its slips are
+# judged against the cyclictest beside it). 1 hour: tests/can/soak.sh ... 3600.
+set(BINS_SOAK_S 600 CACHE STRING "soak length, s (ctest soak.vcan)")
+add_test(NAME soak.vcan
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/soak.sh $<TARGET_FILE_DIR:bins-fw>
+          ${CMAKE_CURRENT_BINARY_DIR}/soak ${PROJECT_SOURCE_DIR} ${BINS_SOAK_S})
+math(EXPR _soak_timeout "${BINS_SOAK_S} + 180")
+set_tests_properties(soak.vcan PROPERTIES LABELS "soak" TIMEOUT ${_soak_timeout} COST 100000)

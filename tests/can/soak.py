@@ -1,0 +1,154 @@
+#!/usr/bin/python3
+"""Soak on vcan: the checks after soak_guest.sh.
+
+  soak.py faults DURATION_S                      prints the --faults spec for a run
+  soak.py check OUT_DIR --dbc bins.dbc           one PASS/FAIL line per check
+
+Checks: (1) zero unexplained slips/overruns: each one beside a cyclictest
+spike (same UML session, platform_stalls.py); (2) no growth of bins-fw's
+resident memory or open file descriptors sampled from /proc: after the
+warm-up, the last quarter's maximum vs the first quarter's maximum, plus a
+least-squares trend; (3) counters consistent: frames the sim sent = frames
+processed (accepted + rejected) + rejected by the decoder (CRC, DLC) +
+dropped (socket overflow), each fault counted as injected, and vcan0's
+kernel statistics = the frames every party says it sent."""
+import argparse, os, re, statistics, sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import analyze_run as ar  # noqa: E402
+import platform_stalls as ps  # noqa: E402
+
+WARMUP_S = 30.0        # the first samples: mlockall, first warnings, socket buffers
+RSS_TOL_KB = 16        # 4 pages: no growth beyond page-granular noise
+FD_TOL = 0             # descriptors: exactly none
+# Sprinkled faults (per-sample probabilities; ~15 of each in 10 min). nan
+# only (not sat): one invalid-value kind keeps the counts exact when two
+# faults draw the same sample. Plus a 3-sample silence every 60 s and an
+# 8-sample one (DEGRADED and back) every 300 s, as one-shots.
+RANDOM = 'crc:0.001,dlc:0.0005,gap:0.001,dup:0.001,ooo:0.0005,nan:0.0005'
+
+
+def faults(duration_s, pad_s=5.0):
+    spec = [RANDOM]
+    n = int(duration_s / 0.04)
+    for k in range(1, int(duration_s // 60) + 1):
+        first = int((k * 60 - 30) / 0.04)
+        L = 8 if k % 5 == 0 else 3
+        if first + L < n - 50 and first * 0.04 > pad_s + 5:
+            spec.append('silence@%d+%d' % (first, L))
+    return ','.join(spec)
+
+
+def check(a):
+    c = ar.Checks()
+    o = a.out
+    dbc = ar.parse_dbc(a.dbc)
+    fw = ar.final_counters(o + '/fw.err', 'bins-fw:')
+    sim = ar.final_counters(o + '/sim.err', 'bins-gyro-sim:')
+    c.check(open(o + '/fw.rc').read().strip() == '0' and fw is not None, 'bins-fw exited 0 on SIGTERM with a final counters line')
+    c.check(open(o + '/sim.rc').read().strip() == '0' and sim is not None, 'bins-gyro-sim ran to the end')
+    if fw is None or sim is None: return 1
+    f = {k: int(v) for k, v in fw.items() if re.fullmatch(r'\d+', v)}
+    s = {k: int(v) for k, v in sim.items() if re.fullmatch(r'\d+', v)}
+
+    ST, CN = dbc['BinsStatus']['id'], dbc['BinsCounters']['id']
+    ticks, cur = [], None
+    for t, _, cid, data, ext in ar.read_log(o + '/run.log'):
+        if ext: continue
+        if cid == ST:
+            cur = {'t': t, 'status': ar.decode(dbc['BinsStatus'], data)}
+            ticks.append(cur)
+        elif cid == CN and cur is not None:
+            cur['counters'] = ar.decode(dbc['BinsCounters'], data)
+    ticks = [k for k in ticks if 'counters' in k]
+    dur = ticks[-1]['t'] - ticks[0]['t'] if ticks else 0
+    print('INFO %d ticks logged over %.1f s; sim sent %d samples' % (len(ticks), dur, s['sent']))
+    c.check(len(ticks) >= 0.98 * f['published'], 'status+counters frames of %d of %d published ticks in the log' % (len(ticks), f['published']))
+
+    # (1) slips and overruns against cyclictest beside the run.
+    spikes, summary = ps.read_spikes(o + '/cyclictest.txt')
+    c.check(spikes is not None and summary != '', 'cyclictest beside the run: ' + summary)
+    spikes = spikes or []
+    print('INFO cyclictest wake-ups >= 10 ms late: %d, >= %d ms: %d, max %d us' %
+          (len(spikes), ps.SPIKE_US // 1000, sum(1 for _, us in spikes if us >= ps.SPIKE_US), max((us for _, us in spikes), default=0)))
+    print('INFO bins-fw max lateness %s ms, max cycle %s ms' % (fw['max_lateness_ms'], fw['max_cycle_ms']))
+    for name, key in (('Slips', 'slips'), ('Overruns', 'overruns')):
+        ev = ps.counter_events(ticks, name)
+        un = ps.unexplained(ev, spikes)
+        c.check(sum(n for _, n in ev) == f[key] and not un,
+                '%s %d (%d events), unexplained by cyclictest (spike >= %d ms within %.1f s): %d' %
+                (key, f[key], len(ev), ps.SPIKE_US // 1000, ps.MATCH_S, len(un)))
+
+    # (2) resident memory and descriptors.
+    rows = []
+    for line in open(o + '/proc.tsv').read().split('\n')[1:]:
+        p = line.split()
+        if len(p) == 5 and int(p[1]) > 0:
+            rows.append(tuple(float(x) for x in p))
+    t0 = rows[0][0] if rows else 0
+    post = [r for r in rows if r[0] - t0 >= WARMUP_S]
+    c.check(len(post) >= 8, '/proc samples after the %.0f s warm-up: %d' % (WARMUP_S, len(post)))
+    if len(post) >= 8:
+        q = len(post) // 4
+        first, last = post[:q], post[-q:]
+        for col, name, tol, unit in ((1, 'bins-fw VmRSS', RSS_TOL_KB, 'kB'), (2, 'bins-fw open fds', FD_TOL, ''),
+                                     (3, 'bins-gyro-sim VmRSS', RSS_TOL_KB, 'kB'), (4, 'bins-gyro-sim open fds', FD_TOL, '')):
+            a1, a2 = max(r[col] for r in first), max(r[col] for r in last)
+            xs = [r[0] - t0 for r in post]
+            ys = [r[col] for r in post]
+            slope = statistics.linear_regression(xs, ys).slope if len(set(ys)) > 1 else 0.0
+            c.check(a2 - a1 <= tol, '%s: last quarter max %g %s vs first quarter max %g (tolerance %g); trend %+.2f %s/h; range %g..%g' %
+                    (name, a2, unit, a1, tol, slope * 3600, unit, min(ys), max(ys)))
+
+    # (3) counters.
+    sent = s['sent'] + s['dup']
+    acct = f['samples'] + f['bad_crc'] + f['bad_dlc'] + f['rx_dropped']
+    c.check(sent == acct, 'frames sent by the sim %d (sent %d + duplicates %d) = processed %d (accepted %d + rejected %d) + '
+            'rejected by the decoder %d (CRC %d, DLC %d) + dropped %d' %
+            (sent, s['sent'], s['dup'], f['samples'], f['accepted'], f['rejected'], f['bad_crc'] + f['bad_dlc'],
+             f['bad_crc'], f['bad_dlc'], f['rx_dropped']))
+    c.check(f['samples'] == f['accepted'] + f['rejected'], 'processed = accepted + rejected')
+    c.check(f['bad_crc'] == s['crc'] and f['bad_dlc'] == s['dlc'], 'bad CRC %d = injected %d, wrong DLC %d = injected %d' %
+            (f['bad_crc'], s['crc'], f['bad_dlc'], s['dlc']))
+    c.check(f['sequence'] == s['dup'] + s['ooo'], 'rejected by sequence %d = duplicates %d + out of order %d' % (f['sequence'], s['dup'], s['ooo']))
+    c.check(f['invalid'] == s['nan'] + s['sat'], 'rejected as invalid %d = NaN %d + saturated %d' % (f['invalid'], s['nan'], s['sat']))
+    lost = s['gap'] + s['silent'] + s['crc'] + s['dlc'] + s['ooo']
+    c.check(f['gaps'] == lost, 'sequence gaps %d = lost %d (gaps %d + silent %d + CRC %d + DLC %d + out of order %d)' %
+            (f['gaps'], lost, s['gap'], s['silent'], s['crc'], s['dlc'], s['ooo']))
+    c.check(f['gate'] <= 1, 'innovation-gate rejections %d (the first sample after power-on; see fault_campaign.toml)' % f['gate'])
+    last = ticks[-1]['counters'] if ticks else {}
+    c.check(last.get('RejectedSamples') == f['rejected'] and last.get('DroppedFrames') == f['rx_dropped'],
+            'BinsCounters on the bus agree with the final line (rejected %d, dropped %d)' % (last.get('RejectedSamples', -1), last.get('DroppedFrames', -1)))
+    c.check(f['tx_full'] == 0 and f['tx_down'] == 0 and s['tx_full'] == 0 and s['tx_down'] == 0 and f['commands'] == 1,
+            'no transmit failures (firmware tx_full %d tx_down %d, sim %d %d); lift-off command accepted' %
+            (f['tx_full'], f['tx_down'], s['tx_full'], s['tx_down']))
+    st = open(o + '/vcan0_stats.txt').read().split()
+    tx0, rx0, txd0, rxd0, tx1, rx1, txd1, rxd1 = (int(x) for x in st)
+    ktx = tx1 - tx0
+    want = s['sent'] + s['dup'] + s['commands'] + 4 * f['published']
+    c.check(ktx == want and txd1 == txd0 and rxd1 == rxd0,
+            'vcan0 kernel statistics: tx_packets +%d = sim %d + commands %d + 4 x published %d; tx_dropped +%d, rx_dropped +%d' %
+            (ktx, s['sent'] + s['dup'], s['commands'], f['published'], txd1 - txd0, rxd1 - rxd0))
+    deg = sum(1 for i in range(1, len(ticks)) if ticks[i]['status']['Mode'] == 3 and ticks[i - 1]['status']['Mode'] != 3)
+    longs = len(re.findall(r'silence@\d+\+8', open(o + '/faults.txt').read())) if os.path.exists(o + '/faults.txt') else None
+    if longs is not None:
+        c.check(deg == longs + 1, 'DEGRADED entered %d times = the %d 8-sample silences + the sensor stopping at the end' % (deg, longs))
+    print('soak: %d check(s) failed' % c.failed if c.failed else 'soak: all checks passed')
+    return 1 if c.failed else 0
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('cmd', choices=['faults', 'check'])
+    ap.add_argument('arg')
+    ap.add_argument('--dbc')
+    a = ap.parse_args()
+    if a.cmd == 'faults':
+        print(faults(float(a.arg)))
+        return 0
+    a.out = a.arg
+    return check(a)
+
+
+if __name__ == '__main__':
+    sys.exit(main())
