@@ -16,7 +16,10 @@ set_tests_properties(vcan.socketcan_backend PROPERTIES LABELS "vcan" TIMEOUT 200
 
 # End-to-end on vcan0: bins-fw + bins-gyro-sim inside UML, recorded with
 # candump -l, analysed independently through the DBC (analyze_run.py).
-foreach(scenario nominal faults flood updown)
+# (updown, ip link down/up and del/add, is folded into vcan.fault_campaign:
+# its rows "updown" and "delete" carry the same checks; the scenario stays in
+# e2e_guest.sh / analyze_run.py for a run by hand.)
+foreach(scenario nominal faults flood)
   add_test(NAME vcan.e2e_${scenario}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e_vcan.sh ${scenario} $<TARGET_FILE_DIR:bins-fw>
             ${CMAKE_CURRENT_BINARY_DIR}/e2e ${PROJECT_SOURCE_DIR} $<TARGET_FILE:bins-replay>)
@@ -74,3 +77,15 @@ add_test(NAME soak.vcan
           ${CMAKE_CURRENT_BINARY_DIR}/soak ${PROJECT_SOURCE_DIR} ${BINS_SOAK_S})
 math(EXPR _soak_timeout "${BINS_SOAK_S} + 180")
 set_tests_properties(soak.vcan PROPERTIES LABELS "soak" TIMEOUT ${_soak_timeout} COST 100000)
+
+# bins-gyro-sim --faults: malformed one-shot specs are refused before any CAN
+# access (host, no kernel CAN needed), each with a message naming the problem.
+foreach(case "silence@10|expected silence@N\\+L" "crc@5+2|only silence takes a length"
+             "bogus@3|unknown one-shot kind" "ooo:2|probability must be in" "crc@|expected KIND@N")
+  string(REPLACE "|" ";" _c "${case}")
+  list(GET _c 0 _spec)
+  list(GET _c 1 _re)
+  string(MAKE_C_IDENTIFIER "${_spec}" _id)
+  add_test(NAME can.gyro_sim_bad_faults_${_id} COMMAND bins-gyro-sim --iface none0 --faults ${_spec})
+  set_tests_properties(can.gyro_sim_bad_faults_${_id} PROPERTIES LABELS "unit;can" PASS_REGULAR_EXPRESSION "${_re}")
+endforeach()

@@ -255,6 +255,12 @@ def check_row(r, camp, d, dbc, spikes):
             row.measured.append('DEGRADED %.3f s after the fault (%d ticks published), NAVIGATE %s s after %s' %
                                 (ticks[i0]['t'] - tf, (i1 if i1 is not None else len(ticks)) - i0,
                                  '%.3f' % rec if rec is not None else 'never', what))
+            if 'recover_from' in r:
+                # (the checks of the former vcan.e2e_updown) publishing resumed
+                resumed = [k for k in ticks if t_from + 0.5 < k['t'] <= gyro[-1][0]]
+                row.check(len(resumed) >= 25 and all(k['sigma']['EstimateValid'] == 1 and k['status']['Mode'] == NAVIGATE
+                                                     for k in resumed),
+                          'publishing resumed after ip link %s: %d ticks, all valid NAVIGATE estimates' % (r['recover_from'], len(resumed)))
             end = i1 if i1 is not None else len(ticks)
             other = [k['status']['Mode'] for k in flight if not ticks[i0]['t'] <= k['t'] < ticks[end - 1]['t'] + 0.001]
             row.check(all(m == NAVIGATE for m in other), 'NAVIGATE on every other tick in flight')

@@ -129,10 +129,30 @@ def check(a):
     c.check(ktx == want and txd1 == txd0 and rxd1 == rxd0,
             'vcan0 kernel statistics: tx_packets +%d = sim %d + commands %d + 4 x published %d; tx_dropped +%d, rx_dropped +%d' %
             (ktx, s['sent'] + s['dup'], s['commands'], f['published'], txd1 - txd0, rxd1 - rxd0))
-    deg = sum(1 for i in range(1, len(ticks)) if ticks[i]['status']['Mode'] == 3 and ticks[i - 1]['status']['Mode'] != 3)
-    longs = len(re.findall(r'silence@\d+\+8', open(o + '/faults.txt').read())) if os.path.exists(o + '/faults.txt') else None
-    if longs is not None:
-        c.check(deg == longs + 1, 'DEGRADED entered %d times = the %d 8-sample silences + the sensor stopping at the end' % (deg, longs))
+    # DEGRADED: entered at every 8-sample silence (and left within 0.3 s of
+    # the data returning: 3 good samples), at the end (the sensor stops), and
+    # nowhere else unless the platform stalled (cyclictest spike beside).
+    lens = {int(m[1]): int(m[2]) for m in re.finditer(r'silence@(\d+)\+(\d+)', open(o + '/faults.txt').read())}
+    sil = [(float(m[2]), lens.get(int(m[1]), 0)) for m in
+           re.finditer(r'inject silence sample=(\d+) seq=\d+ unix_s=(\S+)', open(o + '/sim.err').read())]
+    longs = [t for t, L in sil if L >= 5]
+    entries = [i for i in range(1, len(ticks)) if ticks[i]['status']['Mode'] == 3 and ticks[i - 1]['status']['Mode'] != 3]
+    big = [(t, us) for t, us in spikes if us >= ps.SPIKE_US]
+    rec, unexpl = [], []
+    for i in entries:
+        t = ticks[i]['t']
+        at = [ts for ts in longs if ts - 0.05 <= t <= ts + 0.5]
+        if at:
+            back = next((k['t'] for k in ticks[i:] if k['status']['Mode'] == 2), None)
+            L = dict(sil)[at[0]]
+            rec.append(back - (at[0] + L * 0.04) if back else 99.0)
+        elif any(k['status']['Mode'] == 2 for k in ticks[i:]) and ps.unexplained([(t, 1)], big):
+            unexpl.append(t)  # (not the end: NAVIGATE came back after it)
+    hit = sum(1 for ts in longs if any(ts - 0.05 <= ticks[i]['t'] <= ts + 0.5 for i in entries))
+    c.check(hit == len(longs), 'DEGRADED at each of the %d 8-sample silences (%d)' % (len(longs), hit))
+    c.check(all(x <= 0.3 for x in rec), 'NAVIGATE again after each: max %.3f s after the data returned (<= 0.3 s)' % max(rec, default=0))
+    c.check(not unexpl, 'DEGRADED entries %d: %d at the long silences, the rest at the end or beside a cyclictest spike (unexplained: %d)' %
+            (len(entries), len(rec), len(unexpl)))
     print('soak: %d check(s) failed' % c.failed if c.failed else 'soak: all checks passed')
     return 1 if c.failed else 0
 
