@@ -11,6 +11,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -284,6 +285,25 @@ TEST(SocketCan, OpenOnAMissingInterfaceRetriesUntilItAppears) {
   EXPECT_EQ(rx.receive(f), Status::kEmpty);
   EXPECT_TRUE(rx.is_open());
   sh("ip link del vcan9");
+}
+
+// Reopen attempts on a missing interface must not block the caller's loop:
+// an interface ioctl (SIOCGIFINDEX) on a missing name makes the kernel try to
+// load a module for it when the caller has CAP_NET_ADMIN (root here), i.e.
+// wait for modprobe (0.1-0.7 s per attempt measured in UML before the backend
+// asked sysfs first). The median attempt, robust to one platform stall.
+TEST(SocketCan, ReopenAttemptsOnAMissingInterfaceNeverBlock) {
+  SocketCanIface rx(g_clock, cfg("vcan8", {0x100}));
+  std::int64_t ns[7];
+  CanFrame f;
+  for (std::int64_t& d : ns) {
+    g_clock.sleep_until(g_clock.now() + 25'000'000);  // past the retry interval: a real attempt
+    const auto t0 = g_clock.now();
+    EXPECT_EQ(rx.receive(f), Status::kNoDevice);
+    d = g_clock.now() - t0;
+  }
+  std::sort(ns, ns + 7);
+  EXPECT_LT(ns[3], 30'000'000) << "median reopen attempt " << ns[3] / 1e6 << " ms (max " << ns[6] / 1e6 << " ms)";
 }
 
 TEST(SocketCan, FloodOfUnknownIdsNeverReachesUserSpaceWithKernelFilter) {
