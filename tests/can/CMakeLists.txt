@@ -75,15 +75,24 @@ set_tests_properties(vcan.fault_campaign PROPERTIES LABELS "vcan" TIMEOUT 300 RU
 
 # Soak (label soak, not vcan): bins-fw + bins-gyro-sim on vcan0 for
 # BINS_SOAK_S seconds (CI: 600) with faults sprinkled in, cyclictest beside it,
-# VmRSS / fds sampled from /proc. Not RUN_SERIAL and the highest COST: it starts
-# first and runs beside the builds of the rest of the suite (its slips are
-# judged against the cyclictest beside it). 1 hour: tests/can/soak.sh ... 3600.
+# VmRSS / fds sampled from /proc. soak.start (highest COST: first) launches the
+# UML session in the background and returns, so it runs beside the rest of
+# the suite without holding a ctest slot (a running non-serial test would hold
+# back every RUN_SERIAL one); soak.vcan waits for it and checks, ordered after
+# the longest tests. Its slips are judged against the cyclictest beside it.
+# 1 hour: bash tests/can/soak.sh build/host/hal/app /tmp/soak-1h . 3600.
 set(BINS_SOAK_S 600 CACHE STRING "soak length, s (ctest soak.vcan)")
-add_test(NAME soak.vcan
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/soak.sh $<TARGET_FILE_DIR:bins-fw>
+add_test(NAME soak.start
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/soak.sh --start $<TARGET_FILE_DIR:bins-fw>
           ${CMAKE_CURRENT_BINARY_DIR}/soak ${PROJECT_SOURCE_DIR} ${BINS_SOAK_S})
-math(EXPR _soak_timeout "${BINS_SOAK_S} + 180")
-set_tests_properties(soak.vcan PROPERTIES LABELS "soak" TIMEOUT ${_soak_timeout} COST 100000)
+set_tests_properties(soak.start PROPERTIES LABELS "soak" TIMEOUT 30 COST 100000 FIXTURES_SETUP soak_session)
+add_test(NAME soak.vcan
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/soak.sh --check $<TARGET_FILE_DIR:bins-fw>
+          ${CMAKE_CURRENT_BINARY_DIR}/soak ${PROJECT_SOURCE_DIR} ${BINS_SOAK_S})
+math(EXPR _soak_timeout "${BINS_SOAK_S} + 400")
+set_tests_properties(soak.vcan PROPERTIES LABELS "soak" TIMEOUT ${_soak_timeout} COST 0
+  FIXTURES_REQUIRED soak_session
+  DEPENDS "cross.arm-linux-gnueabihf.unit;cross.aarch64-linux-gnu.unit;sanitize.unit_suite;hil.bench")
 
 # bins-gyro-sim --faults: malformed one-shot specs are refused before any CAN
 # access (host, no kernel CAN needed), each with a message naming the problem.

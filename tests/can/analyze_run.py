@@ -7,7 +7,10 @@ the candump replay through bins-replay.
   analyze_run.py SCENARIO OUT_DIR --dbc bins.dbc [--replay replay.csv]
   analyze_run.py liftoff OUT_DIR --dbc bins.dbc      (prints the lift-off command time)
 Exit 0 when every check passes; each check prints one line."""
-import argparse, bisect, csv, math, re, statistics, sys
+import argparse, bisect, csv, math, os, re, statistics, sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import platform_stalls as ps  # noqa: E402
 
 def parse_dbc(path):
     msgs, cur = {}, None
@@ -232,10 +235,14 @@ def main():
             if nees:
                 print('INFO mean normalised error squared per axis: %.3f' % statistics.mean(nees))
         c.check(all(k['status']['Mode'] == 2 for k in complete if k['t'] > gyro_t[-1] - 1.0 and k['t'] <= gyro_t[-1]), 'NAVIGATE at the end of the run')
-        # A slip needs the firmware unscheduled for >= one period; on a loaded host
-        # (cyclictest beside the run >= 10 ms) a few are the platform's, not the loop's.
-        c.check(slips == 0 or ct >= 0.030 or (ct >= 0.010 and slips <= 0.005 * len(complete)),
-                'no slips beyond what cyclictest shows (slips %d in %d ticks, cyclictest max %.1f ms)' % (slips, len(complete), ct * 1e3))
+        # A slip needs the firmware unscheduled for >= one period; it is the
+        # platform's when cyclictest beside it stalled at that moment too
+        # (platform_stalls.py: spike >= 20 ms within 0.5 s).
+        spikes, _ = ps.read_spikes(a.out + '/cyclictest_during.txt')
+        ev = ps.counter_events(complete, 'Slips')
+        un = ps.unexplained(ev, spikes or [])
+        c.check(not un, 'no slips beyond what cyclictest shows (slips %d in %d ticks, %d unexplained by a cyclictest stall '
+                'beside them; cyclictest max %.1f ms)' % (slips, len(complete), len(un), ct * 1e3))
         try:
             print('INFO cyclictest (same UML session): ' + ' '.join(open(a.out + '/cyclictest.txt').read().split()))
         except FileNotFoundError:

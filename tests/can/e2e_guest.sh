@@ -29,7 +29,8 @@ nap 0.5
 SIM=("$B/bins-gyro-sim" --iface vcan0 --profile paper2012 --seed 1 --truth-out truth.csv)
 case "$S" in
   nominal) # cyclictest beside the run (same 40 s): the platform's floor for the checks
-           cyclictest -m -i 40000 -l 1000 -q >cyclictest_during.txt 2>&1 & CT=$!
+           # (CLOCK_REALTIME spike stamps: a slip is the platform's when cyclictest stalled then too)
+           cyclictest -m -i 10000 -l 4000 -q -c 1 --spike=10000 --spike-nodes=10000 >cyclictest_during.txt 2>&1 & CT=$!
            "${SIM[@]}" --pad-s 20 --duration-s 40 2>sim.err
            st=$?; wait $CT; (exit $st) ;;
   faults)  "${SIM[@]}" --pad-s 8 --duration-s 26 \

@@ -80,7 +80,7 @@ run_row() {   # id pad dur faults actions
 
 # cyclictest beside the whole campaign: the platform's floor for judging a
 # slip or an overrun (tests/can/platform_stalls.py); CLOCK_REALTIME stamps.
-cyclictest -m -i 40000 -q -c 1 --spike=10000 --spike-nodes=10000 >"$O/cyclictest.txt" 2>&1 & CT=$!
+cyclictest -m -i 10000 -q -c 1 --spike=10000 --spike-nodes=10000 >"$O/cyclictest.txt" 2>&1 & CT=$!
 # The plan on fd 7: the programs of a row must not inherit it as stdin.
 while IFS=$'\t' read -r -u 7 id pad dur faults actions; do
   [ -n "$id" ] || continue

@@ -6,8 +6,13 @@ cyclictest running beside the firmware in the same session also woke late
 at that moment: UML is one host process with one virtual CPU, so a stall of
 the guest (host preemption, a fork+exec in the guest) delays both.
 
-cyclictest is run as `cyclictest -m -i 40000 -q -c 1 --spike=US ...`:
-CLOCK_REALTIME, so its spike timestamps share candump's clock."""
+cyclictest is run as `cyclictest -m -i 10000 -q -c 1 --spike=US ...`:
+CLOCK_REALTIME, so its spike timestamps share candump's clock. Its interval
+is a quarter of the loop's period on purpose: a guest stall of S ms shows as
+a cyclictest wake-up at least S - 10 ms late whatever its phase, so a stall
+that makes the 40 ms loop slip (S >= 40) shows as a spike >= 30 ms; at a
+40 ms interval it could show as little as S - 40 (seen: a 50 ms firmware
+wake-up beside a cyclictest max of 7.5 ms)."""
 import bisect, re
 
 SPIKE_US = 20000       # a spike worth explaining a slip: half a period

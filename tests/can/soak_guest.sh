@@ -43,8 +43,8 @@ S0=$(stats)
 nap 0.3
 "$B/bins-fw" --config fw.toml 2>fw.err & FW=$!
 nap 0.5
-loops=$(( (D + 2) * 25 ))
-cyclictest -m -i 40000 -l "$loops" -q -c 1 --spike=10000 --spike-nodes=20000 >cyclictest.txt 2>&1 & CT=$!
+loops=$(( (D + 2) * 100 ))
+cyclictest -m -i 10000 -l "$loops" -q -c 1 --spike=10000 --spike-nodes=20000 >cyclictest.txt 2>&1 & CT=$!
 "$B/bins-gyro-sim" --iface vcan0 --profile paper2012 --seed 7 --pad-s 5 --duration-s "$D" \
     --faults "$FAULTS" 2>sim.err & SP=$!
 echo "t_s fw_rss_kB fw_fds sim_rss_kB sim_fds" >proc.tsv
