@@ -6,7 +6,12 @@ add_executable(test_visibility
 target_link_libraries(test_visibility PRIVATE bins_visibility bins_test_main bins_warnings)
 target_compile_definitions(test_visibility PRIVATE
   BINS_SGP4_DATA_DIR="${BINS_SGP4_DATA_DIR}")
-# Its schedule cases run minutes under qemu-user: four shards in cross trees.
+if(CMAKE_CROSSCOMPILING)
+  # Under qemu-user the multi-day fast-vs-scan comparisons take minutes per
+  # case: a quarter of each span (> 6 h) there, full spans on the host.
+  target_compile_definitions(test_visibility PRIVATE BINS_TEST_SPAN_SCALE=0.25)
+endif()
+# Its schedule cases are the slowest under qemu-user: four shards in cross trees.
 set(BINS_CROSS_SHARDS_test_visibility 4)
 gtest_discover_tests(test_visibility PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

@@ -61,7 +61,18 @@ void add_stations(World& w) {
     }
 }
 
-void compare(World& w, double hours, std::size_t min_windows) {
+// Cross trees run this suite under qemu-user, where the long fast-vs-scan
+// spans take minutes per case: there they cover BINS_TEST_SPAN_SCALE of the
+// span (and of the expected window count). Same code and checks; the host
+// and sanitizer builds run the full spans.
+#ifndef BINS_TEST_SPAN_SCALE
+#define BINS_TEST_SPAN_SCALE 1.0
+#endif
+
+void compare(World& w, double full_hours, std::size_t full_min_windows) {
+  const double k = full_hours > 6.0 ? BINS_TEST_SPAN_SCALE : 1.0;
+  const double hours = full_hours * k;
+  const auto min_windows = static_cast<std::size_t>(std::ceil(static_cast<double>(full_min_windows) * k));
   w.con.group();
   ASSERT_EQ(w.sched.bind(&w.con, w.st.data(), w.st.size()), bv::ScheduleStatus::kOk);
   const double a = t0(), b = t0() + hours * 3600.0;
