@@ -61,7 +61,7 @@ if(NOT CMAKE_CROSSCOMPILING)
     add_test(NAME cross.${triple}.build COMMAND sh -c
       "mkdir -p '${CMAKE_BINARY_DIR}/cross' && cmake -S '${PROJECT_SOURCE_DIR}' -B '${_dir}' -G Ninja -DCMAKE_TOOLCHAIN_FILE='${PROJECT_SOURCE_DIR}/toolchain/${triple}.cmake' -DCMAKE_BUILD_TYPE=RelWithDebInfo '-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -DNDEBUG' '-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -DNDEBUG' -DCMAKE_INSTALL_PREFIX=/usr -DBINS_BUILD_BENCHMARKS=OFF >'${_dir}.configure.log' 2>&1 || { cat '${_dir}.configure.log'; exit 1; }; cmake --build '${_dir}' -j ${BINS_CROSS_JOBS}")
     set_tests_properties(cross.${triple}.build PROPERTIES LABELS "cross-build"
-      FIXTURES_SETUP cross_${triple} TIMEOUT 1200 RUN_SERIAL ON)
+      FIXTURES_SETUP cross_${triple} TIMEOUT 1200)
     add_test(NAME cross.${triple}.unit COMMAND ctest --test-dir ${_dir} -LE "hil|vcan|soak|cross-build"
       --output-on-failure --no-tests=error -j 2)
     set_tests_properties(cross.${triple}.unit PROPERTIES LABELS "cross-build"
