@@ -48,6 +48,22 @@ def crc8(data_id, data):
             crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
     return crc ^ 0xFF
 
+def valid_gyro(msg, data):
+    """A gyro frame the firmware must accept: DLC 8, CRC, no NaN marker, within +-300 deg/s."""
+    if len(data) != 8 or data[7] != crc8(1, data[:7]): return False
+    d = decode(msg, data)
+    return all(d[ax + '@raw'] != -32768 and abs(d[ax]) <= 300 for ax in ('GyroX_dps', 'GyroY_dps', 'GyroZ_dps'))
+
+def valid_from_bad_only(ticks, gyro, msg):
+    """Ticks marked EstimateValid whose new gyro frames (since the previous tick) were all bad."""
+    bad = 0
+    for i, k in enumerate(ticks):
+        lo = ticks[i - 1]['t'] if i else -1
+        new = [d for t, d in gyro if lo < t <= k['t']]
+        if new and k['sigma']['EstimateValid'] == 1 and not any(valid_gyro(msg, d) for d in new):
+            bad += 1
+    return bad
+
 def read_log(path):
     frames = []
     for line in open(path):
@@ -131,10 +147,7 @@ def main():
         i = bisect.bisect_right(gyro_t, t) - 1
         return i
 
-    def valid_gyro(data):
-        if len(data) != 8 or data[7] != crc8(1, data[:7]): return False
-        d = decode(ids[G], data)
-        return all(d[ax + '@raw'] != -32768 and abs(d[ax]) <= 300 for ax in ('GyroX_dps', 'GyroY_dps', 'GyroZ_dps'))
+    def valid(data): return valid_gyro(ids[G], data)
 
     # Cadence: estimate ticks while the sensor runs.
     if gyro:
@@ -152,22 +165,17 @@ def main():
     lat = []
     ci = 0
     for t, data in gyro:
-        if not valid_gyro(data): continue
+        if not valid(data): continue
         while ci < len(complete) and complete[ci]['t'] < t: ci += 1
         if ci < len(complete) and complete[ci]['sigma']['EstimateValid'] == 1 and complete[ci]['t'] - t < 0.04:
             lat.append(complete[ci]['t'] - t)
     if lat:
         print('INFO latency gyro->estimate (ms, n=%d): min %.3f median %.3f p99 %.3f max %.3f' %
               (len(lat), min(lat) * 1e3, statistics.median(lat) * 1e3, pct(lat, 0.99) * 1e3, max(lat) * 1e3))
-    nvalid = sum(1 for _, d in gyro if valid_gyro(d))
+    nvalid = sum(1 for _, d in gyro if valid(d))
 
     # No estimate from a rejected sample: a tick whose only new frames were invalid is not "valid".
-    bad = 0
-    for i, k in enumerate(complete):
-        lo = complete[i - 1]['t'] if i else -1
-        new = [d for t, d in gyro if lo < t <= k['t']]
-        if new and k['sigma']['EstimateValid'] == 1 and not any(valid_gyro(d) for d in new):
-            bad += 1
+    bad = valid_from_bad_only(complete, gyro, ids[G])
     c.check(bad == 0, 'no estimate marked valid from rejected samples only (%d violations)' % bad)
 
     truth = []
@@ -195,7 +203,7 @@ def main():
         # The sensor sends on absolute deadlines t0 + k*P; a frame that left more
         # than 10 ms late (the sensor process was not scheduled: platform) can miss
         # the firmware's capture window through no fault of the firmware.
-        vg = [t for t, d in gyro if valid_gyro(d)]
+        vg = [t for t, d in gyro if valid(d)]
         t0 = min(t - k * 0.04 for k, t in enumerate(vg))
         on_time = set(i for i, t in enumerate(vg) if t - (t0 + i * 0.04) <= 0.010)
         lat_on = []
@@ -256,7 +264,7 @@ def main():
         for t, d in gyro:
             if len(d) != 8 or d[7] != crc8(1, d[:7]): continue
             v = decode(ids[G], d)
-            if v['GyroSeq'] != prev_seq and not valid_gyro(d): n_inv += 1
+            if v['GyroSeq'] != prev_seq and not valid(d): n_inv += 1
             prev_seq = v['GyroSeq']
         c.check(int(fw['invalid']) >= n_inv > 0, 'NaN/saturated samples rejected as invalid (%d on the bus, %s rejected)' % (n_inv, fw['invalid']))
         c.check(int(fw['sequence']) >= int(sim['dup']), 'duplicates rejected by sequence (%s sent, %s rejected)' % (sim['dup'], fw['sequence']))

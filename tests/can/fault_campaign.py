@@ -212,16 +212,8 @@ def check_row(r, camp, d, dbc, spikes):
         row.measured.append('Health ' + ', '.join(bits(seen_win)))
 
     # No estimate marked valid from bad samples only (all ticks).
-    def valid_gyro(data):
-        if len(data) != 8 or data[7] != ar.crc8(1, data[:7]): return False
-        v = ar.decode(dbc['GyroSample'], data)
-        return all(v[a + '@raw'] != -32768 and abs(v[a]) <= 300 for a in ('GyroX_dps', 'GyroY_dps', 'GyroZ_dps'))
-    bad, gi = 0, 0
-    for i, k in enumerate(ticks):
-        lo = ticks[i - 1]['t'] if i else -1
-        new = [dd for t, dd in gyro if lo < t <= k['t']]
-        if new and k['sigma']['EstimateValid'] == 1 and not any(valid_gyro(dd) for dd in new):
-            bad += 1
+    def valid_gyro(data): return ar.valid_gyro(dbc['GyroSample'], data)
+    bad = ar.valid_from_bad_only(ticks, gyro, dbc['GyroSample'])
     row.check(bad == 0, 'no estimate marked valid from bad samples only (%d)' % bad)
     # Estimate outage: periods between the last valid estimate before the
     # fault and the first one after it (ticks that published nothing count:
