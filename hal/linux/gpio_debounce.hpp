@@ -9,6 +9,8 @@
 // started the stable period (the physical event time), not the acceptance.
 #include <cstdint>
 
+#include "bins/hal/discrete_io.hpp"
+
 namespace bins::hal_linux {
 
 class Debouncer {
@@ -22,8 +24,11 @@ class Debouncer {
     stable_ = candidate_ = asserted_of(raw_level);
     since_ = now;
   }
-  // A raw edge: the line is at `raw_level` from `t` on. Edges must come in time order.
+  // A raw edge: the line is at `raw_level` from `t` on. Edges must come in
+  // time order. A pending level stable up to `t` is accepted first, so edges
+  // read in a batch are judged as if each had been seen when it happened.
   void edge(bool raw_level, std::int64_t t) {
+    (void)update(t);
     ++edges_;
     const bool a = asserted_of(raw_level);
     if (a == candidate_) return;  // repeated event of the same level
@@ -42,6 +47,12 @@ class Debouncer {
       return true;
     }
     return false;
+  }
+  // The debounced state as input `bit` of a DiscreteIo read.
+  void publish(hal::DiscreteInputs& out, std::uint32_t bit) const {
+    out.levels = stable_ ? (1u << bit) : 0u;
+    out.rise_ns[bit] = rise_ns_;
+    out.rises[bit] = rises_;
   }
   bool asserted() const { return stable_; }
   std::int64_t rise_ns() const { return rise_ns_; }

@@ -106,7 +106,6 @@ hal::Status GpiodDiscrete::read_inputs(hal::DiscreteInputs& out) {
       }
       for (int i = 0; i < n; ++i) {
         const std::int64_t t = static_cast<std::int64_t>(ev[i].ts.tv_sec) * 1'000'000'000 + ev[i].ts.tv_nsec;
-        deb_.update(t);  // a level stable up to this edge is accepted first
         deb_.edge(ev[i].event_type == GPIOD_LINE_EVENT_RISING_EDGE, t);
       }
     }
@@ -114,9 +113,7 @@ hal::Status GpiodDiscrete::read_inputs(hal::DiscreteInputs& out) {
     c_.edges = deb_.edges();
     c_.bounces_filtered = deb_.bounces_filtered();
   }
-  out.levels = deb_.asserted() ? (1u << hal::kInLiftoff) : 0u;
-  out.rise_ns[hal::kInLiftoff] = deb_.rise_ns();
-  out.rises[hal::kInLiftoff] = deb_.rises();
+  deb_.publish(out, hal::kInLiftoff);
   return hal::Status::kOk;
 }
 

@@ -41,16 +41,13 @@ hal::Status SimDiscrete::read_inputs(hal::DiscreteInputs& out) {
   const hal::MonoNs now = clock_.now();
   auto& d = impl().deb;
   while (next_ < nscript_ && script_[next_].t <= now) {
-    d.update(script_[next_].t);  // a level stable up to this edge is accepted first
     d.edge(script_[next_].raw_level, script_[next_].t);
     ++next_;
   }
   d.update(now);
   c_.edges = d.edges();
   c_.bounces_filtered = d.bounces_filtered();
-  out.levels = d.asserted() ? (1u << hal::kInLiftoff) : 0u;
-  out.rise_ns[hal::kInLiftoff] = d.rise_ns();
-  out.rises[hal::kInLiftoff] = d.rises();
+  d.publish(out, hal::kInLiftoff);
   return hal::Status::kOk;
 }
 
