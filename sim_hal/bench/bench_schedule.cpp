@@ -1,6 +1,7 @@
 #include "bench_schedule.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -23,8 +24,11 @@ std::uint32_t FlagSchedule::word_at(double t) const {
 
 double FlagSchedule::edge_distance(std::uint32_t bit, double t) const {
   double d = std::numeric_limits<double>::infinity();
-  for (const auto& e : edges(start_utc_s, stop_utc_s))
-    if (e.bit == bit) d = std::min(d, std::abs(e.utc_s - t));
+  for (const auto& i : on) {
+    if (i.bit != bit) continue;
+    for (double e : {i.on_utc_s, i.off_utc_s})  // span ends are not edges (edges())
+      if (e > start_utc_s && e < stop_utc_s) d = std::min(d, std::abs(e - t));
+  }
   return d;
 }
 
@@ -94,7 +98,6 @@ bool compute_flag_schedule(const bv::VisibilityParams& p, double t0, double t1, 
     const bv::Window& w = (*wins)[i];
     for (const auto& m : p.flags) {
       if (m.satellite != con->sat(w.sat).tle.name || m.station != p.stations[w.station].name) continue;
-      out.mask |= 1u << m.bit;
       out.on.push_back({m.bit, w.aos_s, w.los_s});
     }
   }
