@@ -390,16 +390,18 @@ StepResult FlightFilter::step(const FilterInput& in) {
     return StepResult::kRejectedGate;
   }
   gated_run_ = 0;
+  // In flight bias and drift are consider states (zero gain) unless configured otherwise.
+  const bool rate_only = in_flight_ && !params_.update_bias_in_flight;
   for (int i = 0; i < 3; ++i) {
     const auto ii = static_cast<std::size_t>(i);
     Axis& a = ax_[ii];
     if (skip[ii]) continue;
     Vec3 k = u[ii] / s[ii];
-    if (in_flight_ && !params_.update_bias_in_flight) k[kStateBias] = k[kStateDrift] = 0.0;  // consider states
-    // States >= nk have zero gain (consider states in flight); see joseph_update.
+    if (rate_only) k[kStateBias] = k[kStateDrift] = 0.0;
     const Vec3& w = pxw[ii];
     const double ckr = cc[ii] + r;
-    if (in_flight_ && !params_.update_bias_in_flight) joseph_update<1>(a, k, h, w, wv, ckr, nu[ii]);
+    // States past the gained ones keep their rows: see joseph_update.
+    if (rate_only) joseph_update<1>(a, k, h, w, wv, ckr, nu[ii]);
     else joseph_update<kFlightStates>(a, k, h, w, wv, ckr, nu[ii]);
     if (glr) a.inc[static_cast<std::size_t>((a.head - 1 + kGlrBuffer) % kGlrBuffer)] = k[kStateRate] * nu[ii];
     bound(a);
