@@ -131,6 +131,28 @@ TEST(BenchJudge, MissedTicksBeyondThePlatformFloorFail) {
   EXPECT_EQ(find(w, "cadence.missed_ticks")->limit, std::ceil(1.0 / 250 * static_cast<double>(f.rec.ticks.size())));
 }
 
+// One stall of the machine as the HIL bench saw it: the bench sends a sample
+// 19 ms late and the firmware answers it 5 ms later, the counter advancing by
+// one. Nothing was lost; the firmware only waited for its input.
+TEST(BenchJudge, ATickDelayedByTheBenchsOwnLateSampleIsNotAMissedTick) {
+  Fixture f;
+  f.rec.sent[500].t_s += 0.019;
+  f.rec.ticks[500].t_s += 0.019;
+  const Verdict v = f.run();
+  EXPECT_EQ(v.failed(), 0) << ::testing::PrintToString(failed(v));
+  EXPECT_EQ(find(v, "cadence.missed_ticks")->figure, 0);
+  EXPECT_EQ(find(v, "cadence.counter_jumps")->figure, 0);
+}
+
+// The same 63 ms gap with the bench on time is the firmware's own lateness.
+TEST(BenchJudge, ATickLateWithoutABenchStallIsStillCounted) {
+  Fixture f;
+  f.rec.ticks[500].t_s += 0.024;
+  const Verdict v = f.run();
+  EXPECT_EQ(find(v, "cadence.missed_ticks")->figure, 1);
+  EXPECT_FALSE(find(v, "cadence.counter_jumps")->pass);
+}
+
 TEST(BenchJudge, SlowMedianPeriodFails) {
   Fixture f;
   for (std::size_t i = 0; i < f.rec.ticks.size(); ++i) f.rec.ticks[i].t_s = 0.005 + static_cast<double>(i) * 0.0415;
