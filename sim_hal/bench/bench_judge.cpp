@@ -149,16 +149,6 @@ int sample_before(const Record& rec, double t_s) {
   return i;
 }
 
-// How late the bench itself sent the sample a tick answered (sent[k] is due
-// at k periods). The bench runs on the same machine as the firmware, so its own
-// lateness is the platform stall both saw; the firmware waits for a late
-// sample by design, and that delay is not the firmware's.
-double bench_lateness_before(const Record& rec, double t_s, double period_s) {
-  const int si = sample_before(rec, t_s);
-  if (si < 0) return 0.0;
-  return std::max(0.0, rec.sent[static_cast<std::size_t>(si)].t_s - si * period_s);
-}
-
 Windows fault_windows(const Scenario& sc, const Record& rec, double period_s) {
   Windows w;
   if (!std::isfinite(rec.liftoff_request_t_s)) return w;
@@ -194,33 +184,28 @@ Verdict judge(const JudgeInput& in) {
   const Windows win = fault_windows(sc, rec, period);
 
   // --- cadence ------------------------------------------------------------------------
-  // Periods are judged as received (what a consumer sees); missed ticks and
-  // counter jumps on the bench's own send grid, so that one stall of the
-  // machine (bench sample late, the firmware answering it on time) is not
-  // counted as a tick the firmware lost. A tick the firmware did not publish
-  // still shows as a counter step of two over two periods.
+  // A stall of the machine delays a tick and the next one follows early: that
+  // is cadence jitter (judged by the period percentiles), not a lost tick. So
+  // missed ticks are deadlines with no tick over the whole run (elapsed
+  // periods + 1 - ticks received), and counter jumps are ticks the firmware
+  // published (its counter counts every tick it runs) that never arrived.
   std::vector<double> periods;
-  double missed = 0, bench_late_max = 0;
   int incomplete = 0, counter_jumps = 0;
-  double prev_late = 0;
   for (std::size_t i = 0; i < rec.ticks.size(); ++i) {
     const FwTick& t = rec.ticks[i];
     if (!(t.has_rate && t.has_sigma && t.has_status && t.has_counters)) ++incomplete;
-    const double late = bench_lateness_before(rec, t.t_s, period);
-    bench_late_max = std::max(bench_late_max, late);
-    if (i == 0) {
-      prev_late = late;
-      continue;
-    }
+    if (i == 0) continue;
     const FwTick& p = rec.ticks[i - 1];
     const double d = t.t_s - p.t_s;
     periods.push_back(d * 1e3);
-    const double n = std::round((d - (late - prev_late)) / period);
-    prev_late = late;
-    if (n > 1) missed += n - 1;
-    const int expect = static_cast<int>(std::lround(std::max(1.0, n))) % 16;
-    if (((t.counter - p.counter + 16) % 16) != expect) ++counter_jumps;
+    // The 4-bit counter wraps: the step is the one of its residues nearest the
+    // elapsed periods (a long outage can lose 16 ticks and more).
+    const int dc = (t.counter - p.counter + 16) % 16;
+    const long k = dc + 16 * std::lround((d / period - dc) / 16.0);
+    counter_jumps += static_cast<int>(std::labs(k - 1));
   }
+  const double span_periods = std::round((rec.ticks.back().t_s - rec.ticks.front().t_s) / period);
+  const double missed = std::max(0.0, span_periods + 1 - static_cast<double>(rec.ticks.size()));
   const double nominal_ms = period * 1e3;
   const double med = percentile(periods, 0.5);
   a.le("cadence.period_median_ms_error", std::fabs(med - nominal_ms), lim.period_tolerance_ms, "ms",
@@ -235,11 +220,11 @@ Verdict judge(const JudgeInput& in) {
   if (in.floor.measured && in.floor.n > 0)
     allowed += std::ceil(static_cast<double>(in.floor.missed) / in.floor.n * n_ticks);
   a.le("cadence.missed_ticks", missed, allowed, "ticks",
-       fmt("tick gaps over 1.5 periods on the bench's send grid in %.0f ticks (allowed: platform floor "
-           "rate x ticks + %.0f; the bench's own worst send lateness %.1f ms)",
-           n_ticks, lim.extra_missed_ticks, bench_late_max * 1e3));
-  a.le("cadence.counter_jumps", counter_jumps, allowed, "ticks",
-       "tick counter not advancing by the elapsed periods (allowed as missed ticks)");
+       fmt("deadlines without a tick: %.0f periods elapsed, %.0f ticks received (allowed: platform floor "
+           "rate x ticks + %.0f)",
+           span_periods + 1, n_ticks, lim.extra_missed_ticks));
+  a.le("cadence.counter_jumps", counter_jumps, 0, "ticks",
+       "ticks the firmware counted but the bench never received (tick counter steps over 1)");
   a.le("cadence.incomplete_ticks", incomplete, 0, "ticks", "ticks missing one of rate/sigma/status/counters");
   const double slips = static_cast<double>(rec.ticks.back().slips) - static_cast<double>(rec.ticks.front().slips);
   a.le("cadence.firmware_slips", slips, allowed, "ticks", "firmware's own slip counter over the run");

@@ -131,26 +131,38 @@ TEST(BenchJudge, MissedTicksBeyondThePlatformFloorFail) {
   EXPECT_EQ(find(w, "cadence.missed_ticks")->limit, std::ceil(1.0 / 250 * static_cast<double>(f.rec.ticks.size())));
 }
 
-// One stall of the machine as the HIL bench saw it: the bench sends a sample
-// 19 ms late and the firmware answers it 5 ms later, the counter advancing by
-// one. Nothing was lost; the firmware only waited for its input.
-TEST(BenchJudge, ATickDelayedByTheBenchsOwnLateSampleIsNotAMissedTick) {
+// One stall of the machine as the HIL bench saw it: a tick arrives 63 ms after
+// the one before and the next 17 ms after it, the counter stepping by one.
+// Nothing was lost: that is jitter for the period percentiles, not a miss.
+TEST(BenchJudge, ADelayedTickFollowedByAnEarlyOneIsNotAMissedTick) {
   Fixture f;
-  f.rec.sent[500].t_s += 0.019;
-  f.rec.ticks[500].t_s += 0.019;
+  f.rec.ticks[500].t_s += 0.023;
   const Verdict v = f.run();
   EXPECT_EQ(v.failed(), 0) << ::testing::PrintToString(failed(v));
   EXPECT_EQ(find(v, "cadence.missed_ticks")->figure, 0);
   EXPECT_EQ(find(v, "cadence.counter_jumps")->figure, 0);
 }
 
-// The same 63 ms gap with the bench on time is the firmware's own lateness.
-TEST(BenchJudge, ATickLateWithoutABenchStallIsStillCounted) {
+// A stall the firmware slips over: three periods pass, one tick arrives, the
+// counter steps by one (it counts ticks run). Two deadlines had no tick.
+TEST(BenchJudge, ASlipIsTwoMissedTicksButNoCounterJump) {
   Fixture f;
-  f.rec.ticks[500].t_s += 0.024;
+  f.rec.ticks.erase(f.rec.ticks.begin() + 500, f.rec.ticks.begin() + 502);
+  for (std::size_t i = 500; i < f.rec.ticks.size(); ++i)
+    f.rec.ticks[i].counter = static_cast<std::uint8_t>((f.rec.ticks[i].counter + 14) % 16);
   const Verdict v = f.run();
-  EXPECT_EQ(find(v, "cadence.missed_ticks")->figure, 1);
-  EXPECT_FALSE(find(v, "cadence.counter_jumps")->pass);
+  EXPECT_EQ(find(v, "cadence.missed_ticks")->figure, 2);
+  EXPECT_FALSE(find(v, "cadence.missed_ticks")->pass);
+  EXPECT_EQ(find(v, "cadence.counter_jumps")->figure, 0);
+}
+
+// Frames lost on the way: 20 ticks in a row (more than the counter's wrap).
+TEST(BenchJudge, TicksLostOnTheBusAreCounterJumpsAcrossTheWrap) {
+  Fixture f;
+  f.rec.ticks.erase(f.rec.ticks.begin() + 500, f.rec.ticks.begin() + 520);
+  const Verdict v = f.run();
+  EXPECT_EQ(find(v, "cadence.counter_jumps")->figure, 20);
+  EXPECT_EQ(find(v, "cadence.missed_ticks")->figure, 20);
 }
 
 TEST(BenchJudge, SlowMedianPeriodFails) {
