@@ -204,7 +204,8 @@ hal::Status SocketCanIface::on_errno(int e, bool rx) {
   }
 }
 
-hal::Status SocketCanIface::receive(hal::CanFrame& out) {
+// Reconnects a lost socket and re-checks a down link, at the retry interval.
+hal::Status SocketCanIface::ready_to_receive() {
   if (fd_ < 0) {
     if (!retry_due() || open_socket() != hal::Status::kOk) return hal::Status::kNoDevice;
   }
@@ -213,83 +214,108 @@ hal::Status SocketCanIface::receive(hal::CanFrame& out) {
     if (!check_up()) return fd_ < 0 ? hal::Status::kNoDevice : hal::Status::kDown;
     down_ = false;
   }
+  return hal::Status::kOk;
+}
+
+// One recvmsg: kOk with a classic frame and its kernel stamp (-1: none),
+// kEmpty, kSkip for a frame that is not classic CAN, or the errno's status.
+SocketCanIface::ReadResult SocketCanIface::read_one(can_frame& cf, std::int64_t& kernel_ns) {
+  alignas(cmsghdr) char ctrl[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t)) + 64];
+  iovec iov{&cf, sizeof cf};
+  msghdr msg{};
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = ctrl;
+  msg.msg_controllen = sizeof ctrl;
+  const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
+  if (n < 0) {
+    if (errno == EINTR) return {ReadKind::kSkip, hal::Status::kOk};
+    if (errno == EAGAIN || errno == EWOULDBLOCK) return {ReadKind::kDone, hal::Status::kEmpty};
+    return {ReadKind::kDone, on_errno(errno, true)};
+  }
+  if (static_cast<std::size_t>(n) != sizeof cf) {  // CAN FD or truncated: not ours
+    ++c_.io_errors;
+    return {ReadKind::kSkip, hal::Status::kOk};
+  }
+  kernel_ns = -1;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level != SOL_SOCKET) continue;
+    if (c->cmsg_type == SCM_TIMESTAMPNS) {
+      timespec t{};
+      std::memcpy(&t, CMSG_DATA(c), sizeof t);
+      kernel_ns = static_cast<std::int64_t>(t.tv_sec) * kNs + t.tv_nsec;
+    } else if (c->cmsg_type == SCM_TIMESTAMP) {
+      timeval t{};
+      std::memcpy(&t, CMSG_DATA(c), sizeof t);
+      kernel_ns = static_cast<std::int64_t>(t.tv_sec) * kNs + static_cast<std::int64_t>(t.tv_usec) * 1000;
+    } else if (c->cmsg_type == SO_RXQ_OVFL) {
+      std::uint32_t drops = 0;
+      std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
+      c_.rx_dropped += static_cast<std::uint32_t>(drops - last_ovfl_);  // wraps correctly
+      last_ovfl_ = drops;
+    }
+  }
+  return {ReadKind::kFrame, hal::Status::kOk};
+}
+
+// False for a frame the caller must skip (not ours, remote); else fills out.
+bool SocketCanIface::classify(const can_frame& cf, hal::CanFrame& out) {
+  const bool is_err = (cf.can_id & CAN_ERR_FLAG) != 0;
+  const bool is_eff = !is_err && (cf.can_id & CAN_EFF_FLAG) != 0;
+  const std::uint32_t id = is_err ? (cf.can_id & CAN_ERR_MASK) : is_eff ? (cf.can_id & CAN_EFF_MASK) : (cf.can_id & CAN_SFF_MASK);
+  if (!is_err && (cf.can_id & CAN_RTR_FLAG) == 0 && !kernel_filter_ && (is_eff || !accepts(id))) {
+    ++c_.rx_filtered;
+    return false;
+  }
+  if (!is_err && (cf.can_id & CAN_RTR_FLAG) != 0) {  // remote frames carry no data for us
+    ++c_.rx_filtered;
+    return false;
+  }
+  out = hal::CanFrame{};
+  out.id = id;
+  out.extended = is_eff;
+  out.error = is_err;
+  out.dlc = cf.can_dlc > 8 ? 8 : cf.can_dlc;
+  std::memcpy(out.data.data(), cf.data, out.dlc);
+  if (is_err) count_error_frame(cf);
+  return true;
+}
+
+void SocketCanIface::count_error_frame(const can_frame& cf) {
+  ++c_.error_frames;
+  if ((cf.can_id & CAN_ERR_BUSOFF) != 0) ++c_.bus_off;
+  if ((cf.can_id & CAN_ERR_CRTL) != 0 && (cf.data[1] & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) != 0) {
+    ++c_.error_passive;
+  } else if ((cf.can_id & (CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_TRX | CAN_ERR_LOSTARB | CAN_ERR_ACK |
+                           CAN_ERR_BUSERROR | CAN_ERR_TX_TIMEOUT | CAN_ERR_RESTARTED)) != 0) {
+    ++c_.controller_problems;
+  }
+}
+
+// Kernel stamps (CLOCK_REALTIME) onto the monotonic base, re-anchored after the
+// queue ran empty; the clock at read time when the kernel gave none.
+hal::MonoNs SocketCanIface::stamp(std::int64_t kernel_ns) {
+  if (kernel_ns < 0) return clock_.now();
+  if (offset_stale_) {
+    measure_time_base();
+    offset_stale_ = false;
+  }
+  return kernel_ns / 1000 * 1000 - anchor_.offset_ns();
+}
+
+hal::Status SocketCanIface::receive(hal::CanFrame& out) {
+  const hal::Status st = ready_to_receive();
+  if (st != hal::Status::kOk) return st;
   for (int skipped = 0; skipped <= kMaxSkip; ++skipped) {
     can_frame cf{};
-    alignas(cmsghdr) char ctrl[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t)) + 64];
-    iovec iov{&cf, sizeof cf};
-    msghdr msg{};
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    msg.msg_control = ctrl;
-    msg.msg_controllen = sizeof ctrl;
-    const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      if (errno == EAGAIN || errno == EWOULDBLOCK) {
-        offset_stale_ = true;
-        return hal::Status::kEmpty;
-      }
-      return on_errno(errno, true);
-    }
-    if (static_cast<std::size_t>(n) != sizeof cf) {  // CAN FD or truncated: not ours
-      ++c_.io_errors;
-      continue;
-    }
     std::int64_t kernel_ns = -1;
-    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-      if (c->cmsg_level != SOL_SOCKET) continue;
-      if (c->cmsg_type == SCM_TIMESTAMPNS) {
-        timespec t{};
-        std::memcpy(&t, CMSG_DATA(c), sizeof t);
-        kernel_ns = static_cast<std::int64_t>(t.tv_sec) * kNs + t.tv_nsec;
-      } else if (c->cmsg_type == SCM_TIMESTAMP) {
-        timeval t{};
-        std::memcpy(&t, CMSG_DATA(c), sizeof t);
-        kernel_ns = static_cast<std::int64_t>(t.tv_sec) * kNs + static_cast<std::int64_t>(t.tv_usec) * 1000;
-      } else if (c->cmsg_type == SO_RXQ_OVFL) {
-        std::uint32_t drops = 0;
-        std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
-        c_.rx_dropped += static_cast<std::uint32_t>(drops - last_ovfl_);  // wraps correctly
-        last_ovfl_ = drops;
-      }
+    const ReadResult r = read_one(cf, kernel_ns);
+    if (r.kind == ReadKind::kDone) {
+      if (r.status == hal::Status::kEmpty) offset_stale_ = true;
+      return r.status;
     }
-    const bool is_err = (cf.can_id & CAN_ERR_FLAG) != 0;
-    const bool is_eff = !is_err && (cf.can_id & CAN_EFF_FLAG) != 0;
-    const std::uint32_t id = is_err ? (cf.can_id & CAN_ERR_MASK) : is_eff ? (cf.can_id & CAN_EFF_MASK) : (cf.can_id & CAN_SFF_MASK);
-    if (!is_err && (cf.can_id & CAN_RTR_FLAG) == 0 && !kernel_filter_ && (is_eff || !accepts(id))) {
-      ++c_.rx_filtered;
-      continue;
-    }
-    if (!is_err && (cf.can_id & CAN_RTR_FLAG) != 0) {  // remote frames carry no data for us
-      ++c_.rx_filtered;
-      continue;
-    }
-    out = hal::CanFrame{};
-    out.id = id;
-    out.extended = is_eff;
-    out.error = is_err;
-    out.dlc = cf.can_dlc > 8 ? 8 : cf.can_dlc;
-    std::memcpy(out.data.data(), cf.data, out.dlc);
-    if (kernel_ns >= 0) {
-      if (offset_stale_) {
-        measure_time_base();
-        offset_stale_ = false;
-      }
-      out.t_ns = kernel_ns / 1000 * 1000 - anchor_.offset_ns();
-    } else {
-      out.t_ns = clock_.now();
-    }
-    if (is_err) {
-      ++c_.error_frames;
-      if ((cf.can_id & CAN_ERR_BUSOFF) != 0) ++c_.bus_off;
-      if ((cf.can_id & CAN_ERR_CRTL) != 0 &&
-          (cf.data[1] & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) != 0) {
-        ++c_.error_passive;
-      } else if ((cf.can_id & (CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_TRX | CAN_ERR_LOSTARB |
-                               CAN_ERR_ACK | CAN_ERR_BUSERROR | CAN_ERR_TX_TIMEOUT | CAN_ERR_RESTARTED)) != 0) {
-        ++c_.controller_problems;
-      }
-    }
+    if (r.kind == ReadKind::kSkip || !classify(cf, out)) continue;
+    out.t_ns = stamp(kernel_ns);
     ++c_.rx_frames;
     return hal::Status::kOk;
   }

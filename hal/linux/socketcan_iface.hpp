@@ -34,6 +34,8 @@
 #include "bins/hal/clock.hpp"
 #include "rx_time_anchor.hpp"
 
+struct can_frame;  // <linux/can.h>, kept out of this header's users
+
 namespace bins::hal_linux {
 
 enum class TimestampSource : std::uint8_t { kNanoseconds = 0, kMicroseconds = 1, kClock = 2 };
@@ -83,6 +85,16 @@ class SocketCanIface final : public hal::CanIface {
   const char* interface() const { return ifname_.data(); }
 
  private:
+  enum class ReadKind : std::uint8_t { kFrame, kSkip, kDone };
+  struct ReadResult {
+    ReadKind kind;
+    hal::Status status;  // kDone: what receive() returns
+  };
+  hal::Status ready_to_receive();
+  ReadResult read_one(can_frame& cf, std::int64_t& kernel_ns);
+  bool classify(const can_frame& cf, hal::CanFrame& out);
+  void count_error_frame(const can_frame& cf);
+  hal::MonoNs stamp(std::int64_t kernel_ns);
   hal::Status open_socket();
   void close_socket();
   bool retry_due();
