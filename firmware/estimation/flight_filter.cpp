@@ -30,6 +30,7 @@ using VI = std::int64_t __attribute__((vector_size(16)));
 
 double sq(double v) { return v * v; }
 V splat(double v) { return V{v, v}; }
+constexpr V vconst(double v) { return V{v, v}; }
 // Lane-wise min and sqrt: the hardware's instructions where there are (SSE2,
 // NEON), a plain pair otherwise.
 #if defined(__SSE2__)
@@ -52,14 +53,19 @@ V lanes(const Vec3& v, int h) { return h == 0 ? V{v[0], v[1]} : V{v[2], v[2]}; }
 // [-0.5, 0.5] by its Taylor polynomial, 2^n from the exponent bits. Pure
 // vector arithmetic.
 V exp_nonpositive(V x) {
-  constexpr double kShift = 6755399441055744.0;  // 1.5 * 2^52
-  const V y = x * 1.4426950408889634;            // log2(e)
+  // Constants as vectors (not scalars splatted at run time: GCC otherwise
+  // loads and broadcasts each one per call); same arithmetic, same bits.
+  static constexpr V kShift = vconst(6755399441055744.0);  // 1.5 * 2^52
+  static constexpr V kLog2e = vconst(1.4426950408889634);
+  static constexpr V kC[8] = {vconst(1.0), vconst(0.6931471805599453), vconst(0.2402265069591007),
+                              vconst(0.05550410866482158), vconst(0.009618129107628477),
+                              vconst(0.0013333558146428443), vconst(1.5403530393381606e-4),
+                              vconst(1.525273380405984e-5)};
+  const V y = x * kLog2e;
   const V t = y + kShift;
   const V n = t - kShift;
   const V f = y - n;
-  const V p = 1.0 + f * (0.6931471805599453 + f * (0.2402265069591007 + f * (0.05550410866482158 +
-              f * (0.009618129107628477 + f * (0.0013333558146428443 + f * (1.5403530393381606e-4 +
-              f * 1.525273380405984e-5))))));
+  const V p = kC[0] + f * (kC[1] + f * (kC[2] + f * (kC[3] + f * (kC[4] + f * (kC[5] + f * (kC[6] + f * kC[7]))))));
   VI bits;
   std::memcpy(&bits, &t, sizeof bits);
   constexpr std::int64_t kShiftBits = 0x4338000000000000;  // bits of kShift
@@ -69,12 +75,7 @@ V exp_nonpositive(V x) {
   return p * two_n;
 }
 
-struct Consts {
-  V r;
-  double phi, gq, padq;
-  std::array<double, M> q, stay, off;
-  bool flight;
-};
+using Consts = FlightConsts;
 
 // IMM mixing, O(M): the transition stays with s_j, else spreads evenly
 // (o_i = (1 - s_i)/(M - 1)), so sum_i pi_ij y_i = (s_j - o_j) y_j + sum_i o_i y_i.
@@ -82,8 +83,9 @@ struct Consts {
 // in P + d d^T). Then each model's prediction: rate random walk q_j, bias
 // Gauss-Markov about bias_ref.
 template <bool D>
-void mix_predict(FlightModels& __restrict a, const Consts& __restrict c, FlightInnovation& __restrict v) {
-  if (!c.flight) {
+[[gnu::noinline]] void mix_predict(FlightModels& __restrict a, const Consts& __restrict c, bool flight,
+                                   FlightInnovation& __restrict v) {
+  if (!flight) {
     // On the pad the vehicle is still: w known, no rate noise, no mixing.
     for (int j = 0; j < M; ++j) {
       v.cbar[j] = a.mu[j];
@@ -123,16 +125,16 @@ void mix_predict(FlightModels& __restrict a, const Consts& __restrict c, FlightI
       udd += o * sdd[i];
     }
   }
-  const double f = c.phi;
+  const V f = c.phi;
   for (int j = 0; j < M; ++j) {
-    const V k = (c.stay[j] - c.off[j]) * a.mu[j];
+    const V k = c.keep[j] * a.mu[j];
     const V cb = k + u1;
     v.cbar[j] = cb;
     const V ic = 1.0 / cb;
     const V xw = (k * dw[j] + uw) * ic, xb = (k * db[j] + ub) * ic;
     a.pww[j] = (k * sww[j] + uww) * ic - xw * xw + c.q[j];
     a.pwb[j] = f * ((k * swb[j] + uwb) * ic - xw * xb);
-    a.pbb[j] = (f * f) * ((k * sbb[j] + ubb) * ic - xb * xb) + c.gq;
+    a.pbb[j] = c.phi2 * ((k * sbb[j] + ubb) * ic - xb * xb) + c.gq;
     a.xw[j] = rw + xw;
     a.xb[j] = a.bias_ref + f * (rb + xb - a.bias_ref);
     if constexpr (D) {
@@ -147,7 +149,7 @@ void mix_predict(FlightModels& __restrict a, const Consts& __restrict c, FlightI
 
 // Each model's innovation and its variance, and the mixture's.
 template <bool D>
-void innovate(const FlightModels& __restrict a, const Consts& __restrict c, V z, double hd,
+[[gnu::noinline]] void innovate(const FlightModels& __restrict a, const Consts& __restrict c, V z, double hd,
               FlightInnovation& __restrict v) {
   V nu_mix{}, s_mix{};
   for (int j = 0; j < M; ++j) {
@@ -171,7 +173,7 @@ void innovate(const FlightModels& __restrict a, const Consts& __restrict c, V z,
 
 // Kalman update of each model, the model likelihoods and probabilities.
 template <bool D>
-void update(FlightModels& __restrict a, double hd, const FlightInnovation& __restrict v) {
+[[gnu::noinline]] void update(FlightModels& __restrict a, double hd, const FlightInnovation& __restrict v) {
   V r[M], rmin = splat(1e300);
   for (int j = 0; j < M; ++j) {
     r[j] = v.nu[j] * v.nu[j] / v.s[j];
@@ -207,7 +209,23 @@ void update(FlightModels& __restrict a, double hd, const FlightInnovation& __res
 }
 }  // namespace
 
-FlightFilter::FlightFilter() { reset(); }
+FlightFilter::FlightFilter() {
+  set_consts();
+  reset();
+}
+
+void FlightFilter::set_consts() {
+  consts_.r = splat(params_.measurement_noise_dps2);
+  consts_.phi = splat(gm_phi_);
+  consts_.phi2 = splat(gm_phi_ * gm_phi_);
+  consts_.gq = splat(gm_q_);
+  consts_.padq = splat(pad_bias_q_);
+  for (int i = 0; i < M; ++i) {
+    consts_.q[i] = splat(q_[i]);
+    consts_.keep[i] = splat(stay_[i] - off_[i]);
+    consts_.off[i] = splat(off_[i]);
+  }
+}
 
 FilterConfigStatus FlightFilter::configure(const FlightFilterParams& p, const FlightProgram& program,
                                            const GyroCalibration& cal) {
@@ -230,6 +248,7 @@ FilterConfigStatus FlightFilter::configure(const FlightFilterParams& p, const Fl
   pad_bias_q_ = sq(p.bias_rw_dps_per_sqrt_s) * kT;
   drift_ = p.drift_sigma_deg_per_sqrt_s > 0.0;
   unmodelled_var_ = splat(sq(p.manoeuvre_unmodelled_sigma_dps));
+  set_consts();
   reset();
   return FilterConfigStatus::kOk;
 }
@@ -462,9 +481,9 @@ StepResult FlightFilter::step_models(const FilterInput& in) {
   std::array<FlightInnovation, 2> v;
   const Vec3 zc = in.has_measurement ? Vec3(cal_inv_ * (in.z_dps - cal_bias_)) : Vec3::Zero();
   const double hd = D ? drift_regressor(in) : 0.0;
-  const Consts c{splat(params_.measurement_noise_dps2), gm_phi_, gm_q_, pad_bias_q_, q_, stay_, off_, in_flight_};
+  const Consts& c = consts_;
   for (int h = 0; h < 2; ++h) {
-    mix_predict<D>(m_[h], c, v[h]);
+    mix_predict<D>(m_[h], c, in_flight_, v[h]);
     innovate<D>(m_[h], c, lanes(zc, h), hd, v[h]);
   }
   StepResult result = in.has_measurement ? StepResult::kAccepted : StepResult::kPredictOnly;

@@ -87,6 +87,16 @@ struct FlightInnovation {
   V nu_mix, s_mix;
 };
 
+// The per-sample constants of the models, as lanes (built by configure():
+// they change only with the parameters): measurement noise r, the bias's
+// Gauss-Markov phi, phi^2 and noise gq, the pad's bias noise padq, per model
+// the rate noise q, the Markov chain's stay - off (keep) and off.
+struct FlightConsts {
+  using V = est_detail::Lanes;
+  V r{}, phi{}, phi2{}, gq{}, padq{};
+  std::array<V, kFlightModels> q{}, keep{}, off{};
+};
+
 class FlightFilterProbe;  // tests: corrupts one model as a numerical fault would
 
 class FlightFilter final : public RateFilter {
@@ -128,6 +138,7 @@ class FlightFilter final : public RateFilter {
     double consider_var = 0.0;  // consider variance already given to the bias
   };
 
+  void set_consts();  // consts_ from the members above it (configure, constructor)
   void apply_event(int stage);
   void add_consider();
   // D: the drift coefficient is estimated (a third state per model).
@@ -150,6 +161,7 @@ class FlightFilter final : public RateFilter {
   double gm_phi_ = 1.0, gm_q_ = 0.0, pad_bias_q_ = 0.0;
   bool drift_ = false;                                 // the drift term is modelled
   est_detail::Lanes unmodelled_var_{};                 // manoeuvre_unmodelled_sigma_dps^2
+  FlightConsts consts_{};
   std::array<FlightModels, 2> m_{};      // axes (x, y) and (z, spare)
   std::array<Axis, 3> ax_{};
   est_detail::StageTracker stages_{};
