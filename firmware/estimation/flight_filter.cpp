@@ -30,7 +30,6 @@ using VI = std::int64_t __attribute__((vector_size(16)));
 
 double sq(double v) { return v * v; }
 V splat(double v) { return V{v, v}; }
-constexpr V vconst(double v) { return V{v, v}; }
 // Lane-wise min and sqrt: the hardware's instructions where there are (SSE2,
 // NEON), a plain pair otherwise.
 #if defined(__SSE2__)
@@ -47,25 +46,40 @@ V vsqrt(V a) { return V{std::sqrt(a[0]), std::sqrt(a[1])}; }
 // it never holds a value that could trap).
 V lanes(const Vec3& v, int h) { return h == 0 ? V{v[0], v[1]} : V{v[2], v[2]}; }
 
+// Lane constants of the likelihood (update) and of exp_nonpositive, read
+// through an opaque pointer: with the values in sight GCC stores each as one
+// double and broadcasts it at every use (two instructions), here they are
+// vector memory operands. Same values, same arithmetic.
+enum LaneConst : int {
+  kOne = 0, kMinusHalf, kLikCap, kBig, kMinProb, kShift, kLog2e,
+  kPoly  // kPoly + i: the coefficient of f^i in 2^f, i = 0..7
+};
+alignas(16) const V kLaneConsts[kPoly + 8] = {
+    {1.0, 1.0}, {-0.5, -0.5}, {1400.0, 1400.0}, {1e300, 1e300}, {kMinProbability, kMinProbability},
+    {6755399441055744.0, 6755399441055744.0},  // 1.5 * 2^52
+    {1.4426950408889634, 1.4426950408889634},  // log2(e)
+    {1.0, 1.0}, {0.6931471805599453, 0.6931471805599453}, {0.2402265069591007, 0.2402265069591007},
+    {0.05550410866482158, 0.05550410866482158}, {0.009618129107628477, 0.009618129107628477},
+    {0.0013333558146428443, 0.0013333558146428443}, {1.5403530393381606e-4, 1.5403530393381606e-4},
+    {1.525273380405984e-5, 1.525273380405984e-5}};
+const V* lane_consts() {
+  const V* k = kLaneConsts;
+  asm("" : "+r"(k));  // the compiler no longer knows the values behind k
+  return k;
+}
+
 // e^x for x in [-700, 0], to ~3e-8 relative (model likelihood ratios; no
 // libm call on the hot path): 2^(x log2 e) = 2^n 2^f with n = round(y) by the
 // 1.5 * 2^52 rounding trick (n then sits in the low mantissa bits), f in
 // [-0.5, 0.5] by its Taylor polynomial, 2^n from the exponent bits. Pure
 // vector arithmetic.
-V exp_nonpositive(V x) {
-  // Constants as vectors (not scalars splatted at run time: GCC otherwise
-  // loads and broadcasts each one per call); same arithmetic, same bits.
-  static constexpr V kShift = vconst(6755399441055744.0);  // 1.5 * 2^52
-  static constexpr V kLog2e = vconst(1.4426950408889634);
-  static constexpr V kC[8] = {vconst(1.0), vconst(0.6931471805599453), vconst(0.2402265069591007),
-                              vconst(0.05550410866482158), vconst(0.009618129107628477),
-                              vconst(0.0013333558146428443), vconst(1.5403530393381606e-4),
-                              vconst(1.525273380405984e-5)};
-  const V y = x * kLog2e;
-  const V t = y + kShift;
-  const V n = t - kShift;
+V exp_nonpositive(V x, const V* k) {
+  const V y = x * k[kLog2e];
+  const V t = y + k[kShift];
+  const V n = t - k[kShift];
   const V f = y - n;
-  const V p = kC[0] + f * (kC[1] + f * (kC[2] + f * (kC[3] + f * (kC[4] + f * (kC[5] + f * (kC[6] + f * kC[7]))))));
+  const V* c = k + kPoly;
+  const V p = c[0] + f * (c[1] + f * (c[2] + f * (c[3] + f * (c[4] + f * (c[5] + f * (c[6] + f * c[7]))))));
   VI bits;
   std::memcpy(&bits, &t, sizeof bits);
   constexpr std::int64_t kShiftBits = 0x4338000000000000;  // bits of kShift
@@ -174,7 +188,8 @@ template <bool D>
 // Kalman update of each model, the model likelihoods and probabilities.
 template <bool D>
 [[gnu::noinline]] void update(FlightModels& __restrict a, double hd, const FlightInnovation& __restrict v) {
-  V r[M], rmin = splat(1e300);
+  const V* kc = lane_consts();
+  V r[M], rmin = kc[kBig];
   for (int j = 0; j < M; ++j) {
     r[j] = v.nu[j] * v.nu[j] / v.s[j];
     rmin = vmin(rmin, r[j]);
@@ -187,7 +202,7 @@ template <bool D>
       phw += a.pwd[j] * hd;
       phb += a.pbd[j] * hd;
     }
-    const V is = 1.0 / v.s[j];
+    const V is = kc[kOne] / v.s[j];
     const V g = v.nu[j] * is;
     a.xw[j] += phw * g;
     a.xb[j] += phb * g;
@@ -201,11 +216,11 @@ template <bool D>
       a.pdd[j] -= phd * phd * is;
     }
     // Likelihood relative to the best model (its exponent is 0): no underflow to 0/0.
-    lik[j] = v.cbar[j] * exp_nonpositive(-0.5 * vmin(r[j] - rmin, splat(1400.0))) * vsqrt(is);
+    lik[j] = v.cbar[j] * exp_nonpositive(kc[kMinusHalf] * vmin(r[j] - rmin, kc[kLikCap]), kc) * vsqrt(is);
     total += lik[j];
   }
-  const V it = 1.0 / total;
-  for (int j = 0; j < M; ++j) a.mu[j] = lik[j] * it + kMinProbability;
+  const V it = kc[kOne] / total;
+  for (int j = 0; j < M; ++j) a.mu[j] = lik[j] * it + kc[kMinProb];
 }
 }  // namespace
 
