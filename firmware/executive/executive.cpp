@@ -1,5 +1,6 @@
 #include "bins/executive/executive.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -38,6 +39,8 @@ ExecStatus Executive::start_at(hal::MonoNs start_ns) {
     return ExecStatus::kBadParams;
   }
   period_ns_ = std::llround(p_.period_s * kNsPerS);
+  sample_wait_ns_ = std::llround(p_.sample_wait_s * kNsPerS);
+  rate_limit_dps_ = std::min(p_.max_abs_rate_dps, std::numeric_limits<double>::max());
   lock_ = PhaseLock(period_ns_, std::llround(p_.phase_margin_s * kNsPerS), p_.phase_gain);
   start_ns_ = start_ns;
   next_deadline_ = start_ns + period_ns_;
@@ -87,7 +90,7 @@ void Executive::capture(hal::MonoNs deadline) {
   if (w_.sample_wait == nullptr || !p_.phase_lock || p_.sample_wait_s <= 0.0) return;
   hal::Clock& clock = *w_.clock;
   const hal::MonoNs begin = clock.now();
-  const hal::MonoNs until = deadline + std::llround(p_.sample_wait_s * kNsPerS);
+  const hal::MonoNs until = deadline + sample_wait_ns_;
   // Only a sample of this period ends the wait: one left over from the
   // previous period (it missed that window) would otherwise lock the loop
   // one sample behind.
@@ -305,8 +308,9 @@ void Executive::process_sample(const hal::GyroSample& s) {
   last_seq_ = s.seq;
   last_sample_ns_ = s.t_ns;
 
-  bool valid = true;
-  for (double v : s.rate_dps) valid = valid && std::isfinite(v) && std::abs(v) <= p_.max_abs_rate_dps;
+  // Finite and within the sensor's range (rate_limit_dps_: one compare each).
+  const bool valid = (std::abs(s.rate_dps[0]) <= rate_limit_dps_) & (std::abs(s.rate_dps[1]) <= rate_limit_dps_) &
+                     (std::abs(s.rate_dps[2]) <= rate_limit_dps_);
 
   if (liftoff_pending_ && s.t_ns >= liftoff_ns_) {
     liftoff_pending_ = false;

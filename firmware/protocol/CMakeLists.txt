@@ -2,6 +2,9 @@
 # reader. Flight path: no heap, no exceptions.
 add_library(bins_protocol STATIC codec.cpp can_gyro_input.cpp can_estimate_output.cpp)
 target_link_libraries(bins_protocol PUBLIC bins_fw_options PRIVATE bins_fw_flight_path)
+# Per-tick code (frame decode, five encodes, the hand-off): -O3 as the
+# estimation library (measured: tests/perf/tick_cost.py, -69 instructions a tick).
+target_compile_options(bins_protocol PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
 
 # [can] section loader (init only). bins_config calls load_can_section.
 add_library(bins_protocol_config STATIC can_config.cpp)

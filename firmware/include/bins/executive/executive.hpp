@@ -162,6 +162,11 @@ class Executive {
   ExecutiveParams p_;
   ExecutiveWiring w_;
   std::int64_t period_ns_ = 0;
+  // From p_ once at start (the tick reads them every period): the capture
+  // window's length, and the sample range with NaN/inf folded in (|v| <= it
+  // is false for both, so one compare checks finite and in range).
+  std::int64_t sample_wait_ns_ = 0;
+  double rate_limit_dps_ = 0.0;
   bool started_ = false;
   hal::MonoNs start_ns_ = 0;
   hal::MonoNs next_deadline_ = 0;
