@@ -91,6 +91,10 @@ V exp_nonpositive(V x, const V* k) {
 
 using Consts = FlightConsts;
 
+// mix_predict, innovate and update work on one half (two axes) per call and
+// are kept out of line: inlined for both halves into step_models, GCC
+// interleaved the halves and spilled ~300 vectors a step to the stack
+// (callgrind: 1,789 -> 1,678 instructions a step for the same arithmetic).
 // IMM mixing, O(M): the transition stays with s_j, else spreads evenly
 // (o_i = (1 - s_i)/(M - 1)), so sum_i pi_ij y_i = (s_j - o_j) y_j + sum_i o_i y_i.
 // Moments about the previous mixture mean (small differences, no cancellation
