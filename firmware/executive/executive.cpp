@@ -308,9 +308,11 @@ void Executive::process_sample(const hal::GyroSample& s) {
   last_seq_ = s.seq;
   last_sample_ns_ = s.t_ns;
 
-  // Finite and within the sensor's range (rate_limit_dps_: one compare each).
-  const bool valid = (std::abs(s.rate_dps[0]) <= rate_limit_dps_) & (std::abs(s.rate_dps[1]) <= rate_limit_dps_) &
-                     (std::abs(s.rate_dps[2]) <= rate_limit_dps_);
+  // Finite and within the sensor's range: one quiet compare per axis (false
+  // for NaN without raising FE_INVALID; inf is beyond rate_limit_dps_).
+  const bool valid = std::islessequal(std::abs(s.rate_dps[0]), rate_limit_dps_) &
+                     std::islessequal(std::abs(s.rate_dps[1]), rate_limit_dps_) &
+                     std::islessequal(std::abs(s.rate_dps[2]), rate_limit_dps_);
 
   if (liftoff_pending_ && s.t_ns >= liftoff_ns_) {
     liftoff_pending_ = false;

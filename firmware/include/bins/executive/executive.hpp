@@ -163,8 +163,8 @@ class Executive {
   ExecutiveWiring w_;
   std::int64_t period_ns_ = 0;
   // From p_ once at start (the tick reads them every period): the capture
-  // window's length, and the sample range with NaN/inf folded in (|v| <= it
-  // is false for both, so one compare checks finite and in range).
+  // window's length, and the sample range capped to the largest finite
+  // double (so |v| <= it is false for inf as for NaN: one compare checks both).
   std::int64_t sample_wait_ns_ = 0;
   double rate_limit_dps_ = 0.0;
   bool started_ = false;
