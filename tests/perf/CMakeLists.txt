@@ -11,8 +11,9 @@ endif()
 # The same in-memory CAN tick (tick_rig.hpp) counted by callgrind
 # (deterministic) and timed by Google Benchmark. The design goal is 3000
 # instructions for the flight filter's tick; the IMM flight filter does not
-# meet it (measured 3595: 1754 filter step, 1841 the rest) and the report says
-# so. CI fails above the regression ceiling of 3700.
+# meet it (measured 3246: 1565 filter step, 1681 the rest; GCC 12) and the
+# report says so. CI fails above the regression ceiling of 3400 (~5 % over
+# the measured tick: room for a compiler update, not for a regression).
 add_executable(bins_tick_cost_driver tick_cost_driver.cpp)
 target_link_libraries(bins_tick_cost_driver PRIVATE bins_executive bins_filter_bank bins_protocol
   bins_sim_can bins_sim_hal bins_sim_rig bins_visibility bins_fw_options)
@@ -23,7 +24,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME perf.tick_cost_callgrind
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tick_cost.py
             --driver $<TARGET_FILE:bins_tick_cost_driver> --valgrind ${BINS_VALGRIND}
-            --out ${CMAKE_CURRENT_BINARY_DIR}/tick_cost --budget-flight 3000 --ceiling-flight 3700)
+            --out ${CMAKE_CURRENT_BINARY_DIR}/tick_cost --budget-flight 3000 --ceiling-flight 3400)
   set_tests_properties(perf.tick_cost_callgrind PROPERTIES LABELS "perf" TIMEOUT 300)
 endif()
 if(BINS_BUILD_BENCHMARKS_ENABLED)
