@@ -117,49 +117,50 @@ template <bool D>
     rb += a.mu[i] * a.xb[i];
     if constexpr (D) rd += a.mu[i] * a.xd[i];
   }
-  V dw[M], db[M], dd[M] = {}, sww[M], swb[M], sbb[M], swd[M] = {}, sbd[M] = {}, sdd[M] = {};
+  // The second moments about the previous mean, each model's own (d, s..)
+  // and their off-diagonal sums (u..). The own ones are recomputed where
+  // used (same operations, same values): kept from the first loop they
+  // outnumber the registers and go through the stack.
   V u1{}, uw{}, ub{}, ud{}, uww{}, uwb{}, ubb{}, uwd{}, ubd{}, udd{};
   for (int i = 0; i < M; ++i) {
-    dw[i] = a.xw[i] - rw;
-    db[i] = a.xb[i] - rb;
-    sww[i] = a.pww[i] + dw[i] * dw[i];
-    swb[i] = a.pwb[i] + dw[i] * db[i];
-    sbb[i] = a.pbb[i] + db[i] * db[i];
+    const V dw = a.xw[i] - rw, db = a.xb[i] - rb;
     const V o = c.off[i] * a.mu[i];
     u1 += o;
-    uw += o * dw[i];
-    ub += o * db[i];
-    uww += o * sww[i];
-    uwb += o * swb[i];
-    ubb += o * sbb[i];
+    uw += o * dw;
+    ub += o * db;
+    uww += o * (a.pww[i] + dw * dw);
+    uwb += o * (a.pwb[i] + dw * db);
+    ubb += o * (a.pbb[i] + db * db);
     if constexpr (D) {
-      dd[i] = a.xd[i] - rd;
-      swd[i] = a.pwd[i] + dw[i] * dd[i];
-      sbd[i] = a.pbd[i] + db[i] * dd[i];
-      sdd[i] = a.pdd[i] + dd[i] * dd[i];
-      ud += o * dd[i];
-      uwd += o * swd[i];
-      ubd += o * sbd[i];
-      udd += o * sdd[i];
+      const V dd = a.xd[i] - rd;
+      ud += o * dd;
+      uwd += o * (a.pwd[i] + dw * dd);
+      ubd += o * (a.pbd[i] + db * dd);
+      udd += o * (a.pdd[i] + dd * dd);
     }
   }
   const V f = c.phi;
+  const V one = lane_consts()[kOne];
   for (int j = 0; j < M; ++j) {
+    const V dw = a.xw[j] - rw, db = a.xb[j] - rb;
     const V k = c.keep[j] * a.mu[j];
     const V cb = k + u1;
     v.cbar[j] = cb;
-    const V ic = 1.0 / cb;
-    const V xw = (k * dw[j] + uw) * ic, xb = (k * db[j] + ub) * ic;
-    a.pww[j] = (k * sww[j] + uww) * ic - xw * xw + c.q[j];
-    a.pwb[j] = f * ((k * swb[j] + uwb) * ic - xw * xb);
-    a.pbb[j] = c.phi2 * ((k * sbb[j] + ubb) * ic - xb * xb) + c.gq;
+    const V ic = one / cb;
+    const V xw = (k * dw + uw) * ic, xb = (k * db + ub) * ic;
+    const V sww = a.pww[j] + dw * dw, swb = a.pwb[j] + dw * db, sbb = a.pbb[j] + db * db;
+    a.pww[j] = (k * sww + uww) * ic - xw * xw + c.q[j];
+    a.pwb[j] = f * ((k * swb + uwb) * ic - xw * xb);
+    a.pbb[j] = c.phi2 * ((k * sbb + ubb) * ic - xb * xb) + c.gq;
     a.xw[j] = rw + xw;
     a.xb[j] = a.bias_ref + f * (rb + xb - a.bias_ref);
     if constexpr (D) {
-      const V xd = (k * dd[j] + ud) * ic;
-      a.pwd[j] = (k * swd[j] + uwd) * ic - xw * xd;
-      a.pbd[j] = f * ((k * sbd[j] + ubd) * ic - xb * xd);
-      a.pdd[j] = (k * sdd[j] + udd) * ic - xd * xd;
+      const V dd = a.xd[j] - rd;
+      const V xd = (k * dd + ud) * ic;
+      const V swd = a.pwd[j] + dw * dd, sbd = a.pbd[j] + db * dd, sdd = a.pdd[j] + dd * dd;
+      a.pwd[j] = (k * swd + uwd) * ic - xw * xd;
+      a.pbd[j] = f * ((k * sbd + ubd) * ic - xb * xd);
+      a.pdd[j] = (k * sdd + udd) * ic - xd * xd;
       a.xd[j] = rd + xd;
     }
   }
