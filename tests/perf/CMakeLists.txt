@@ -11,9 +11,9 @@ endif()
 # The same in-memory CAN tick (tick_rig.hpp) counted by callgrind
 # (deterministic) and timed by Google Benchmark. The design goal is 3000
 # instructions for the flight filter's tick; the IMM flight filter does not
-# meet it (measured 3246: 1565 filter step, 1681 the rest; GCC 12) and the
-# report says so. CI fails above the regression ceiling of 3400 (~5 % over
-# the measured tick: room for a compiler update, not for a regression).
+# meet it (measured 3238: 1557 filter step, 1681 the rest; GCC 12; Clang 14:
+# 3334) and the report says so. CI fails above the regression ceiling of 3400
+# (5 % over the GCC tick: room for a compiler update, not for a regression).
 add_executable(bins_tick_cost_driver tick_cost_driver.cpp)
 target_link_libraries(bins_tick_cost_driver PRIVATE bins_executive bins_filter_bank bins_protocol
   bins_sim_can bins_sim_hal bins_sim_rig bins_visibility bins_fw_options)

@@ -12,9 +12,9 @@ driver run was not nominal. The goal and the ceiling differ because the IMM
 flight filter (three models per axis: what keeps its sigma honest on
 realistic motion) costs about 1,560 instructions of the tick; the table says
 "NOT MET" with the excess while that is so, it does not hide it. The ceiling
-sits about 5 % above the measured tick (GCC 12, host preset): the count is
-exact for one compiler and build, the margin covers a compiler update's
-reshuffling, not a real regression.
+sits about 5 % above the measured tick (GCC 12, host preset; Clang 14 counts
+about 3 % more): the count is exact for one compiler and build, the margin
+covers a compiler update's reshuffling, not a real regression.
 
 What the count contains (everything the firmware executes inside
 Executive::tick(), the same driver bins-fw runs): the sleep to the deadline;
