@@ -310,8 +310,8 @@ void Executive::process_sample(const hal::GyroSample& s) {
 
   // Finite and within the sensor's range: one quiet compare per axis (false
   // for NaN without raising FE_INVALID; inf is beyond rate_limit_dps_).
-  const bool valid = std::islessequal(std::abs(s.rate_dps[0]), rate_limit_dps_) &
-                     std::islessequal(std::abs(s.rate_dps[1]), rate_limit_dps_) &
+  const bool valid = std::islessequal(std::abs(s.rate_dps[0]), rate_limit_dps_) &&
+                     std::islessequal(std::abs(s.rate_dps[1]), rate_limit_dps_) &&
                      std::islessequal(std::abs(s.rate_dps[2]), rate_limit_dps_);
 
   if (liftoff_pending_ && s.t_ns >= liftoff_ns_) {
