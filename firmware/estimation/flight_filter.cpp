@@ -46,20 +46,40 @@ V vsqrt(V a) { return V{std::sqrt(a[0]), std::sqrt(a[1])}; }
 // it never holds a value that could trap).
 V lanes(const Vec3& v, int h) { return h == 0 ? V{v[0], v[1]} : V{v[2], v[2]}; }
 
+// Lane constants of the likelihood (update) and of exp_nonpositive, read
+// through an opaque pointer: with the values in sight GCC stores each as one
+// double and broadcasts it at every use (two instructions), here they are
+// vector memory operands. Same values, same arithmetic.
+enum LaneConst : int {
+  kOne = 0, kMinusHalf, kLikCap, kBig, kMinProb, kShift, kLog2e,
+  kPoly  // kPoly + i: the coefficient of f^i in 2^f, i = 0..7
+};
+alignas(16) const V kLaneConsts[kPoly + 8] = {
+    {1.0, 1.0}, {-0.5, -0.5}, {1400.0, 1400.0}, {1e300, 1e300}, {kMinProbability, kMinProbability},
+    {6755399441055744.0, 6755399441055744.0},  // 1.5 * 2^52
+    {1.4426950408889634, 1.4426950408889634},  // log2(e)
+    {1.0, 1.0}, {0.6931471805599453, 0.6931471805599453}, {0.2402265069591007, 0.2402265069591007},
+    {0.05550410866482158, 0.05550410866482158}, {0.009618129107628477, 0.009618129107628477},
+    {0.0013333558146428443, 0.0013333558146428443}, {1.5403530393381606e-4, 1.5403530393381606e-4},
+    {1.525273380405984e-5, 1.525273380405984e-5}};
+const V* lane_consts() {
+  const V* k = kLaneConsts;
+  asm("" : "+r"(k));  // the compiler no longer knows the values behind k
+  return k;
+}
+
 // e^x for x in [-700, 0], to ~3e-8 relative (model likelihood ratios; no
 // libm call on the hot path): 2^(x log2 e) = 2^n 2^f with n = round(y) by the
 // 1.5 * 2^52 rounding trick (n then sits in the low mantissa bits), f in
 // [-0.5, 0.5] by its Taylor polynomial, 2^n from the exponent bits. Pure
 // vector arithmetic.
-V exp_nonpositive(V x) {
-  constexpr double kShift = 6755399441055744.0;  // 1.5 * 2^52
-  const V y = x * 1.4426950408889634;            // log2(e)
-  const V t = y + kShift;
-  const V n = t - kShift;
+V exp_nonpositive(V x, const V* k) {
+  const V y = x * k[kLog2e];
+  const V t = y + k[kShift];
+  const V n = t - k[kShift];
   const V f = y - n;
-  const V p = 1.0 + f * (0.6931471805599453 + f * (0.2402265069591007 + f * (0.05550410866482158 +
-              f * (0.009618129107628477 + f * (0.0013333558146428443 + f * (1.5403530393381606e-4 +
-              f * 1.525273380405984e-5))))));
+  const V* c = k + kPoly;
+  const V p = c[0] + f * (c[1] + f * (c[2] + f * (c[3] + f * (c[4] + f * (c[5] + f * (c[6] + f * c[7]))))));
   VI bits;
   std::memcpy(&bits, &t, sizeof bits);
   constexpr std::int64_t kShiftBits = 0x4338000000000000;  // bits of kShift
@@ -69,21 +89,21 @@ V exp_nonpositive(V x) {
   return p * two_n;
 }
 
-struct Consts {
-  V r;
-  double phi, gq, padq;
-  std::array<double, M> q, stay, off;
-  bool flight;
-};
+using Consts = FlightConsts;
 
+// mix_predict, innovate and update work on one half (two axes) per call and
+// are kept out of line: inlined for both halves into step_models, GCC
+// interleaved the halves and spilled ~300 vectors a step to the stack
+// (callgrind: 1,789 -> 1,678 instructions a step for the same arithmetic).
 // IMM mixing, O(M): the transition stays with s_j, else spreads evenly
 // (o_i = (1 - s_i)/(M - 1)), so sum_i pi_ij y_i = (s_j - o_j) y_j + sum_i o_i y_i.
 // Moments about the previous mixture mean (small differences, no cancellation
 // in P + d d^T). Then each model's prediction: rate random walk q_j, bias
 // Gauss-Markov about bias_ref.
 template <bool D>
-void mix_predict(FlightModels& __restrict a, const Consts& __restrict c, FlightInnovation& __restrict v) {
-  if (!c.flight) {
+[[gnu::noinline]] void mix_predict(FlightModels& __restrict a, const Consts& __restrict c, bool flight,
+                                   FlightInnovation& __restrict v) {
+  if (!flight) {
     // On the pad the vehicle is still: w known, no rate noise, no mixing.
     for (int j = 0; j < M; ++j) {
       v.cbar[j] = a.mu[j];
@@ -97,49 +117,50 @@ void mix_predict(FlightModels& __restrict a, const Consts& __restrict c, FlightI
     rb += a.mu[i] * a.xb[i];
     if constexpr (D) rd += a.mu[i] * a.xd[i];
   }
-  V dw[M], db[M], dd[M] = {}, sww[M], swb[M], sbb[M], swd[M] = {}, sbd[M] = {}, sdd[M] = {};
+  // The second moments about the previous mean, each model's own (d, s..)
+  // and their off-diagonal sums (u..). The own ones are recomputed where
+  // used (same operations, same values): kept from the first loop they
+  // outnumber the registers and go through the stack.
   V u1{}, uw{}, ub{}, ud{}, uww{}, uwb{}, ubb{}, uwd{}, ubd{}, udd{};
   for (int i = 0; i < M; ++i) {
-    dw[i] = a.xw[i] - rw;
-    db[i] = a.xb[i] - rb;
-    sww[i] = a.pww[i] + dw[i] * dw[i];
-    swb[i] = a.pwb[i] + dw[i] * db[i];
-    sbb[i] = a.pbb[i] + db[i] * db[i];
+    const V dw = a.xw[i] - rw, db = a.xb[i] - rb;
     const V o = c.off[i] * a.mu[i];
     u1 += o;
-    uw += o * dw[i];
-    ub += o * db[i];
-    uww += o * sww[i];
-    uwb += o * swb[i];
-    ubb += o * sbb[i];
+    uw += o * dw;
+    ub += o * db;
+    uww += o * (a.pww[i] + dw * dw);
+    uwb += o * (a.pwb[i] + dw * db);
+    ubb += o * (a.pbb[i] + db * db);
     if constexpr (D) {
-      dd[i] = a.xd[i] - rd;
-      swd[i] = a.pwd[i] + dw[i] * dd[i];
-      sbd[i] = a.pbd[i] + db[i] * dd[i];
-      sdd[i] = a.pdd[i] + dd[i] * dd[i];
-      ud += o * dd[i];
-      uwd += o * swd[i];
-      ubd += o * sbd[i];
-      udd += o * sdd[i];
+      const V dd = a.xd[i] - rd;
+      ud += o * dd;
+      uwd += o * (a.pwd[i] + dw * dd);
+      ubd += o * (a.pbd[i] + db * dd);
+      udd += o * (a.pdd[i] + dd * dd);
     }
   }
-  const double f = c.phi;
+  const V f = c.phi;
+  const V one = lane_consts()[kOne];
   for (int j = 0; j < M; ++j) {
-    const V k = (c.stay[j] - c.off[j]) * a.mu[j];
+    const V dw = a.xw[j] - rw, db = a.xb[j] - rb;
+    const V k = c.keep[j] * a.mu[j];
     const V cb = k + u1;
     v.cbar[j] = cb;
-    const V ic = 1.0 / cb;
-    const V xw = (k * dw[j] + uw) * ic, xb = (k * db[j] + ub) * ic;
-    a.pww[j] = (k * sww[j] + uww) * ic - xw * xw + c.q[j];
-    a.pwb[j] = f * ((k * swb[j] + uwb) * ic - xw * xb);
-    a.pbb[j] = (f * f) * ((k * sbb[j] + ubb) * ic - xb * xb) + c.gq;
+    const V ic = one / cb;
+    const V xw = (k * dw + uw) * ic, xb = (k * db + ub) * ic;
+    const V sww = a.pww[j] + dw * dw, swb = a.pwb[j] + dw * db, sbb = a.pbb[j] + db * db;
+    a.pww[j] = (k * sww + uww) * ic - xw * xw + c.q[j];
+    a.pwb[j] = f * ((k * swb + uwb) * ic - xw * xb);
+    a.pbb[j] = c.phi2 * ((k * sbb + ubb) * ic - xb * xb) + c.gq;
     a.xw[j] = rw + xw;
     a.xb[j] = a.bias_ref + f * (rb + xb - a.bias_ref);
     if constexpr (D) {
-      const V xd = (k * dd[j] + ud) * ic;
-      a.pwd[j] = (k * swd[j] + uwd) * ic - xw * xd;
-      a.pbd[j] = f * ((k * sbd[j] + ubd) * ic - xb * xd);
-      a.pdd[j] = (k * sdd[j] + udd) * ic - xd * xd;
+      const V dd = a.xd[j] - rd;
+      const V xd = (k * dd + ud) * ic;
+      const V swd = a.pwd[j] + dw * dd, sbd = a.pbd[j] + db * dd, sdd = a.pdd[j] + dd * dd;
+      a.pwd[j] = (k * swd + uwd) * ic - xw * xd;
+      a.pbd[j] = f * ((k * sbd + ubd) * ic - xb * xd);
+      a.pdd[j] = (k * sdd + udd) * ic - xd * xd;
       a.xd[j] = rd + xd;
     }
   }
@@ -147,7 +168,7 @@ void mix_predict(FlightModels& __restrict a, const Consts& __restrict c, FlightI
 
 // Each model's innovation and its variance, and the mixture's.
 template <bool D>
-void innovate(const FlightModels& __restrict a, const Consts& __restrict c, V z, double hd,
+[[gnu::noinline]] void innovate(const FlightModels& __restrict a, const Consts& __restrict c, V z, double hd,
               FlightInnovation& __restrict v) {
   V nu_mix{}, s_mix{};
   for (int j = 0; j < M; ++j) {
@@ -171,8 +192,9 @@ void innovate(const FlightModels& __restrict a, const Consts& __restrict c, V z,
 
 // Kalman update of each model, the model likelihoods and probabilities.
 template <bool D>
-void update(FlightModels& __restrict a, double hd, const FlightInnovation& __restrict v) {
-  V r[M], rmin = splat(1e300);
+[[gnu::noinline]] void update(FlightModels& __restrict a, double hd, const FlightInnovation& __restrict v) {
+  const V* kc = lane_consts();
+  V r[M], rmin = kc[kBig];
   for (int j = 0; j < M; ++j) {
     r[j] = v.nu[j] * v.nu[j] / v.s[j];
     rmin = vmin(rmin, r[j]);
@@ -185,7 +207,7 @@ void update(FlightModels& __restrict a, double hd, const FlightInnovation& __res
       phw += a.pwd[j] * hd;
       phb += a.pbd[j] * hd;
     }
-    const V is = 1.0 / v.s[j];
+    const V is = kc[kOne] / v.s[j];
     const V g = v.nu[j] * is;
     a.xw[j] += phw * g;
     a.xb[j] += phb * g;
@@ -199,15 +221,31 @@ void update(FlightModels& __restrict a, double hd, const FlightInnovation& __res
       a.pdd[j] -= phd * phd * is;
     }
     // Likelihood relative to the best model (its exponent is 0): no underflow to 0/0.
-    lik[j] = v.cbar[j] * exp_nonpositive(-0.5 * vmin(r[j] - rmin, splat(1400.0))) * vsqrt(is);
+    lik[j] = v.cbar[j] * exp_nonpositive(kc[kMinusHalf] * vmin(r[j] - rmin, kc[kLikCap]), kc) * vsqrt(is);
     total += lik[j];
   }
-  const V it = 1.0 / total;
-  for (int j = 0; j < M; ++j) a.mu[j] = lik[j] * it + kMinProbability;
+  const V it = kc[kOne] / total;
+  for (int j = 0; j < M; ++j) a.mu[j] = lik[j] * it + kc[kMinProb];
 }
 }  // namespace
 
-FlightFilter::FlightFilter() { reset(); }
+FlightFilter::FlightFilter() {
+  set_consts();
+  reset();
+}
+
+void FlightFilter::set_consts() {
+  consts_.r = splat(params_.measurement_noise_dps2);
+  consts_.phi = splat(gm_phi_);
+  consts_.phi2 = splat(gm_phi_ * gm_phi_);
+  consts_.gq = splat(gm_q_);
+  consts_.padq = splat(pad_bias_q_);
+  for (int i = 0; i < M; ++i) {
+    consts_.q[i] = splat(q_[i]);
+    consts_.keep[i] = splat(stay_[i] - off_[i]);
+    consts_.off[i] = splat(off_[i]);
+  }
+}
 
 FilterConfigStatus FlightFilter::configure(const FlightFilterParams& p, const FlightProgram& program,
                                            const GyroCalibration& cal) {
@@ -230,6 +268,7 @@ FilterConfigStatus FlightFilter::configure(const FlightFilterParams& p, const Fl
   pad_bias_q_ = sq(p.bias_rw_dps_per_sqrt_s) * kT;
   drift_ = p.drift_sigma_deg_per_sqrt_s > 0.0;
   unmodelled_var_ = splat(sq(p.manoeuvre_unmodelled_sigma_dps));
+  set_consts();
   reset();
   return FilterConfigStatus::kOk;
 }
@@ -462,9 +501,9 @@ StepResult FlightFilter::step_models(const FilterInput& in) {
   std::array<FlightInnovation, 2> v;
   const Vec3 zc = in.has_measurement ? Vec3(cal_inv_ * (in.z_dps - cal_bias_)) : Vec3::Zero();
   const double hd = D ? drift_regressor(in) : 0.0;
-  const Consts c{splat(params_.measurement_noise_dps2), gm_phi_, gm_q_, pad_bias_q_, q_, stay_, off_, in_flight_};
+  const Consts& c = consts_;
   for (int h = 0; h < 2; ++h) {
-    mix_predict<D>(m_[h], c, v[h]);
+    mix_predict<D>(m_[h], c, in_flight_, v[h]);
     innovate<D>(m_[h], c, lanes(zc, h), hd, v[h]);
   }
   StepResult result = in.has_measurement ? StepResult::kAccepted : StepResult::kPredictOnly;

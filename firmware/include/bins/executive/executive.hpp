@@ -162,6 +162,11 @@ class Executive {
   ExecutiveParams p_;
   ExecutiveWiring w_;
   std::int64_t period_ns_ = 0;
+  // From p_ once at start (the tick reads them every period): the capture
+  // window's length, and the sample range capped to the largest finite
+  // double (so |v| <= it is false for inf as for NaN: one compare checks both).
+  std::int64_t sample_wait_ns_ = 0;
+  double rate_limit_dps_ = 0.0;
   bool started_ = false;
   hal::MonoNs start_ns_ = 0;
   hal::MonoNs next_deadline_ = 0;
