@@ -280,9 +280,10 @@ void Executive::trigger_liftoff(hal::MonoNs t_ns) {
   liftoff_ns_ = t_ns;
 }
 
-void Executive::process_sample(const hal::GyroSample& s) {
-  // Sequence: widened by the input (hal::GyroSample::seq), compared as a
-  // signed 32-bit difference (wraps); the warning shows the wire's 8 bits.
+// Sequence: widened by the input (hal::GyroSample::seq), compared as a signed
+// 32-bit difference (wraps); the warning shows the wire's 8 bits. False: the
+// sample is rejected (duplicate, out of order or not newer) and counted.
+bool Executive::accept_sequence(const hal::GyroSample& s) {
   if (have_seq_) {
     const auto d = static_cast<std::int32_t>(s.seq - last_seq_);
     if (d <= 0 || s.t_ns <= last_sample_ns_) {
@@ -292,8 +293,7 @@ void Executive::process_sample(const hal::GyroSample& s) {
       health_ |= health_mask(kHealthSequenceError);
       warn(kWarnSequence, s.t_ns, "sample seq %u rejected (%s after %u)", s.seq & 0xFFu,
            d == 0 ? "duplicate" : "out of order", last_seq_ & 0xFFu);
-      if (w_.observer != nullptr) w_.observer->on_sample(s, StepResult::kRejectedInvalid);
-      return;
+      return false;
     }
     if (d > 1) {
       counters_.sequence_gaps += static_cast<std::uint64_t>(d - 1);
@@ -307,23 +307,34 @@ void Executive::process_sample(const hal::GyroSample& s) {
   have_seq_ = true;
   last_seq_ = s.seq;
   last_sample_ns_ = s.t_ns;
+  return true;
+}
 
-  // Finite and within the sensor's range: one quiet compare per axis (false
-  // for NaN without raising FE_INVALID; inf is beyond rate_limit_dps_).
-  const bool valid = std::islessequal(std::abs(s.rate_dps[0]), rate_limit_dps_) &&
-                     std::islessequal(std::abs(s.rate_dps[1]), rate_limit_dps_) &&
-                     std::islessequal(std::abs(s.rate_dps[2]), rate_limit_dps_);
-
+// The filter's input for sample s, applying a pending lift-off first.
+FilterInput Executive::filter_input(const hal::GyroSample& s) {
   if (liftoff_pending_ && s.t_ns >= liftoff_ns_) {
     liftoff_pending_ = false;
     lifted_off_ = true;
     w_.filter->on_liftoff(filter_time_s(liftoff_ns_));
   }
-
   FilterInput in;
   in.t_s = filter_time_s(s.t_ns);
   in.in_flight = lifted_off_;
   in.flight_time_s = lifted_off_ ? static_cast<double>(s.t_ns - liftoff_ns_) / kNsPerS : 0.0;
+  return in;
+}
+
+void Executive::process_sample(const hal::GyroSample& s) {
+  if (!accept_sequence(s)) {
+    if (w_.observer != nullptr) w_.observer->on_sample(s, StepResult::kRejectedInvalid);
+    return;
+  }
+  // Finite and within the sensor's range: one quiet compare per axis (false
+  // for NaN without raising FE_INVALID; inf is beyond rate_limit_dps_).
+  const bool valid = std::islessequal(std::abs(s.rate_dps[0]), rate_limit_dps_) &&
+                     std::islessequal(std::abs(s.rate_dps[1]), rate_limit_dps_) &&
+                     std::islessequal(std::abs(s.rate_dps[2]), rate_limit_dps_);
+  FilterInput in = filter_input(s);
   StepResult r = StepResult::kRejectedInvalid;
   silent_run_ = 0;
   if (valid) {
@@ -332,6 +343,18 @@ void Executive::process_sample(const hal::GyroSample& s) {
     stepped_this_tick_ = true;
   }
   if (w_.filter->reopened_last_step()) health_ |= health_mask(kHealthFilterReopened);
+  account_step(s, r);
+  if (!valid) {
+    // The filter never saw it: still advance the prediction by one step.
+    in.has_measurement = false;
+    (void)w_.filter->step(in);
+    stepped_this_tick_ = true;
+  }
+  if (w_.observer != nullptr) w_.observer->on_sample(s, r);
+}
+
+// Counters, runs, health and the first mode change for one filter step's result.
+void Executive::account_step(const hal::GyroSample& s, StepResult r) {
   switch (r) {
     case StepResult::kAccepted:
       ++counters_.samples_accepted;
@@ -356,15 +379,8 @@ void Executive::process_sample(const hal::GyroSample& s) {
       health_ |= health_mask(kHealthInvalidSample);
       warn(kWarnReject, s.t_ns, "sample seq %u invalid (non-finite or beyond %.0f deg/s)",
            s.seq & 0xFFu, p_.max_abs_rate_dps);
-      if (!valid) {
-        // The filter never saw it: still advance the prediction by one step.
-        in.has_measurement = false;
-        (void)w_.filter->step(in);
-        stepped_this_tick_ = true;
-      }
       break;
   }
-  if (w_.observer != nullptr) w_.observer->on_sample(s, r);
 }
 
 void Executive::update_mode() {

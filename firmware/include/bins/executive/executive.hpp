@@ -154,6 +154,9 @@ class Executive {
   void read_discretes();
   void trigger_liftoff(hal::MonoNs t_ns);
   void process_sample(const hal::GyroSample& s);
+  bool accept_sequence(const hal::GyroSample& s);
+  FilterInput filter_input(const hal::GyroSample& s);
+  void account_step(const hal::GyroSample& s, StepResult r);
   void update_mode();
   void publish(hal::MonoNs now);
   void warn(int cls, hal::MonoNs now, const char* fmt, ...) __attribute__((format(printf, 4, 5)));
