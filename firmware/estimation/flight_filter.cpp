@@ -496,6 +496,65 @@ double FlightFilter::drift_regressor(const FilterInput& in) const {
   return 1.0 / std::sqrt(std::max(t, params_.drift_time_floor_s));
 }
 
+// Real motion beyond the gate: open the rate where the innovation is large,
+// make the kick model likely there, and take the sample if it agrees with the
+// run (else open by the smaller of the two innovations and leave the sample
+// out: the next one is inside the opened gate). True: the sample was taken.
+template <bool D>
+bool FlightFilter::reopen_for_motion(std::array<FlightInnovation, 2>& v, const double (&d2a)[3], const Vec3& zc,
+                                     double hd) {
+  const Consts& c = consts_;
+  bool take = true;
+  for (int i = 0; i < 3; ++i) {
+    const double nu = v[half(i)].nu_mix[lane(i)];
+    if (d2a[i] > params_.gate_chi2 / 3.0) take = take && agrees_with_run(i, nu);
+  }
+  for (int h = 0; h < 2; ++h) {
+    V add{}, kick{};
+    for (int l = 0; l < 2; ++l) {
+      const int i = h == 0 ? l : 2;
+      const bool big = d2a[i] > params_.gate_chi2 / 3.0;
+      const double nu2 = sq(v[h].nu_mix[l]);
+      add[l] = big ? (take ? nu2 : std::min(nu2, sq(gated_nu_[i]))) : 0.0;
+      kick[l] = big ? 1.0 : 0.0;
+    }
+    for (int j = 0; j < M; ++j) {
+      m_[h].pww[j] += add;
+      v[h].cbar[j] = kick * splat(j == kModelKick ? 1.0 : 0.0) + (1.0 - kick) * v[h].cbar[j];
+    }
+    if (take) innovate<D>(m_[h], c, lanes(zc, h), hd, v[h]);
+  }
+  gated_run_ = 0;
+  gated_sign_.fill(0);
+  reopened_ = true;
+  ++counters_.reopenings;
+  return take;
+}
+
+// Combines the models into the published estimate, checks them, and sets the
+// manoeuvre flag (a re-open this sample, or the quiet model unlikely in flight).
+void FlightFilter::finish_step(bool motion) {
+  combine();
+  bool bad = false;
+  for (const Axis& a : ax_) bad = bad || !(std::isfinite(a.w) && a.pw >= 0.0);
+  if (!bad) {
+    for (Axis& a : ax_) a.w_good = a.w;
+  }
+  // Every model is checked every kCheckEvery samples; a non-finite or
+  // negative published value (any model's NaN reaches it) at once.
+  if (--check_countdown_ == 0 || bad) {
+    check_countdown_ = kCheckEvery;
+    check();
+    combine();
+  }
+  bool man = motion;
+  for (int i = 0; i < 3; ++i) {
+    man = man || (in_flight_ && 1.0 - m_[half(i)].mu[kModelQuiet][lane(i)] > params_.manoeuvre_probability);
+  }
+  if (man && !manoeuvre_) ++counters_.manoeuvre_entries;
+  manoeuvre_ = man;
+}
+
 template <bool D>
 StepResult FlightFilter::step_models(const FilterInput& in) {
   std::array<FlightInnovation, 2> v;
@@ -516,36 +575,8 @@ StepResult FlightFilter::step_models(const FilterInput& in) {
       gated_run_ = 0;
       gated_sign_.fill(0);
     } else if (in_flight_ && persistent_motion(v)) {
-      // Real motion beyond the gate: open the rate where the innovation is
-      // large, make the kick model likely there, and take the sample if it
-      // agrees with the run (else open by the smaller of the two innovations
-      // and leave the sample out: the next one is inside the opened gate).
-      bool take = true;
-      for (int i = 0; i < 3; ++i) {
-        const double nu = v[half(i)].nu_mix[lane(i)];
-        if (d2a[i] > params_.gate_chi2 / 3.0) take = take && agrees_with_run(i, nu);
-      }
-      for (int h = 0; h < 2; ++h) {
-        V add{}, kick{};
-        for (int l = 0; l < 2; ++l) {
-          const int i = h == 0 ? l : 2;
-          const bool big = d2a[i] > params_.gate_chi2 / 3.0;
-          const double nu2 = sq(v[h].nu_mix[l]);
-          add[l] = big ? (take ? nu2 : std::min(nu2, sq(gated_nu_[i]))) : 0.0;
-          kick[l] = big ? 1.0 : 0.0;
-        }
-        for (int j = 0; j < M; ++j) {
-          m_[h].pww[j] += add;
-          v[h].cbar[j] = kick * splat(j == kModelKick ? 1.0 : 0.0) + (1.0 - kick) * v[h].cbar[j];
-        }
-        if (take) innovate<D>(m_[h], c, lanes(zc, h), hd, v[h]);
-      }
-      if (!take) result = StepResult::kRejectedGate;
-      gated_run_ = 0;
-      gated_sign_.fill(0);
-      reopened_ = true;
+      if (!reopen_for_motion<D>(v, d2a, zc, hd)) result = StepResult::kRejectedGate;
       motion = true;
-      ++counters_.reopenings;
     } else {
       result = StepResult::kRejectedGate;
     }
@@ -555,25 +586,7 @@ StepResult FlightFilter::step_models(const FilterInput& in) {
     if (result == StepResult::kAccepted) update<D>(m_[h], hd, v[h]);
     else m_[h].mu = v[h].cbar;
   }
-  combine();
-  bool bad = false;
-  for (const Axis& a : ax_) bad = bad || !(std::isfinite(a.w) && a.pw >= 0.0);
-  if (!bad) {
-    for (Axis& a : ax_) a.w_good = a.w;
-  }
-  // Every model is checked every kCheckEvery samples; a non-finite or
-  // negative published value (any model's NaN reaches it) at once.
-  if (--check_countdown_ == 0 || bad) {
-    check_countdown_ = kCheckEvery;
-    check();
-    combine();
-  }
-  bool man = motion;
-  for (int i = 0; i < 3; ++i) {
-    man = man || (in_flight_ && 1.0 - m_[half(i)].mu[kModelQuiet][lane(i)] > params_.manoeuvre_probability);
-  }
-  if (man && !manoeuvre_) ++counters_.manoeuvre_entries;
-  manoeuvre_ = man;
+  finish_step(motion);
   return result;
 }
 

@@ -143,6 +143,9 @@ class FlightFilter final : public RateFilter {
   void add_consider();
   // D: the drift coefficient is estimated (a third state per model).
   template <bool D> StepResult step_models(const FilterInput& in);
+  template <bool D>
+  bool reopen_for_motion(std::array<FlightInnovation, 2>& v, const double (&d2a)[3], const Vec3& zc, double hd);
+  void finish_step(bool motion);
   bool persistent_motion(const std::array<FlightInnovation, 2>& v);
   bool agrees_with_run(int axis, double nu) const;
   // Lane of `axis` in the halves: (half, lane).
