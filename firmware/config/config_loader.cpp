@@ -84,7 +84,7 @@ std::string pre_check(const std::string& t, const std::string& source) {
 }  // namespace
 
 ConfigResult load_config_string(const std::string& toml_text, const std::string& source_name,
-                                Params& out) {
+                                Params& out, std::vector<std::string>* keys_looked_up) {
   ConfigResult res;
   if (const std::string bad = pre_check(toml_text, source_name); !bad.empty()) {
     res.error = bad;
@@ -101,6 +101,7 @@ ConfigResult load_config_string(const std::string& toml_text, const std::string&
   }
   config::ErrorSink err;
   err.source = source_name;
+  err.keys_looked_up = keys_looked_up;
   Params p;  // defaults; copied to `out` only if everything loaded
   config::TableReader root(&parsed.table(), "", err);
   config::load_filter_sections(root, p);

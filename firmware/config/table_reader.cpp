@@ -39,12 +39,14 @@ void TableReader::fail(std::string_view key, const std::string& what) {
 }
 
 const toml::node* TableReader::get(std::string_view key) {
+  if (err_.keys_looked_up != nullptr && !err_.failed()) err_.keys_looked_up->push_back(full(key));
   if (table_ == nullptr || err_.failed()) return nullptr;
   seen_.emplace_back(key);
   return table_->get(key);
 }
 
 bool TableReader::has(std::string_view key) const {
+  if (err_.keys_looked_up != nullptr && !err_.failed()) err_.keys_looked_up->push_back(full(key));
   return table_ != nullptr && table_->get(key) != nullptr;
 }
 

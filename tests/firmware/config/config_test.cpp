@@ -3,8 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <map>
 #include <memory>
+#include <regex>
+#include <set>
+#include <sstream>
 #include <string>
+#include <toml++/toml.h>
 #include <vector>
 
 #include "bins/visibility/flag_source.hpp"
@@ -28,21 +34,73 @@ TEST(Config, EveryShippedFirmwareConfigLoads) {
   }
 }
 
-TEST(Config, ShippedDefaultFileLoadsAndMatchesBuiltInDefaults) {
+// Keys the shipped file sets apart from the built-in defaults, on purpose.
+const std::map<std::string, std::string> kShippedExample = {
+    {"visibility.enabled", "the file ships a working example; built in: disabled"},
+    {"visibility.tle_files", "the example's TLE file; built in: none"},
+    {"visibility.station", "the example's ground stations; built in: none"},
+    {"visibility.flag", "the example's flag bits; built in: none"},
+};
+// Keys the loader accepts that the file cannot show at their built-in default,
+// because the default is their absence (documented in comments there).
+const std::map<std::string, std::string> kAbsentByDefault = {
+    {"gpio.liftoff_offset", "giving it enables the lift-off input; built in: none"},
+    {"gpio.output", "output lines are the board's; built in: none"},
+};
+
+// Dotted paths of every key of `t` (tables and arrays of tables included,
+// array items without their index), as the loader names them.
+void file_keys(const toml::table& t, const std::string& prefix, std::set<std::string>& out) {
+  for (auto&& [k, node] : t) {
+    const std::string path = prefix + std::string(k.str());
+    out.insert(path);
+    if (const toml::table* sub = node.as_table()) file_keys(*sub, path + ".", out);
+    if (const toml::array* a = node.as_array(); a != nullptr && a->is_array_of_tables())
+      for (const toml::node& item : *a) file_keys(*item.as_table(), path + ".", out);
+  }
+}
+
+// default.toml documents the built-in defaults: every key the loader looks up
+// is in it, and loading it changes nothing but the listed example keys.
+TEST(Config, ShippedDefaultFileHasEveryKeyAtItsBuiltInDefault) {
+  std::ifstream in(BINS_DEFAULT_CONFIG);
+  std::stringstream text;
+  text << in.rdbuf();
   Params p;
-  p.executive.period_s = 0.5;  // must be overwritten
-  ConfigResult r = load_config_file(BINS_DEFAULT_CONFIG, p);
+  std::vector<std::string> looked_up;
+  const ConfigResult r = load_config_string(text.str(), BINS_DEFAULT_CONFIG, p, &looked_up);
   ASSERT_TRUE(r.ok) << r.error;
-  Params d;
-  EXPECT_EQ(p.filter.kind, d.filter.kind);
-  EXPECT_DOUBLE_EQ(p.filter.paper.process_noise_dps2, 0.36e-13);
-  EXPECT_DOUBLE_EQ(p.filter.paper.measurement_noise_dps2, 0.04);
-  EXPECT_DOUBLE_EQ(p.filter.paper.initial_variance_dps2, 0.225e-3);
-  EXPECT_DOUBLE_EQ(p.executive.period_s, 0.04);
-  ASSERT_EQ(p.program.num_stages, 3u);
-  EXPECT_DOUBLE_EQ(p.program.stages[1].start_s, 110.0);
-  EXPECT_DOUBLE_EQ(p.program.stages[2].rate_dps.z(), 0.1);
-  EXPECT_DOUBLE_EQ(p.program.end_s, 1029.0);
+  toml::parse_result parsed = toml::parse(text.str());
+  ASSERT_TRUE(parsed);
+  std::set<std::string> in_file;
+  file_keys(parsed.table(), "", in_file);
+  std::set<std::string> loader_keys;
+  const std::regex index(R"(\[[0-9]+\])");
+  for (const std::string& k : looked_up) loader_keys.insert(std::regex_replace(k, index, ""));
+  for (const std::string& k : loader_keys)
+    EXPECT_TRUE(in_file.count(k) == 1 || kAbsentByDefault.count(k) == 1) << k << ": accepted, not in default.toml";
+  for (const auto& [k, why] : kAbsentByDefault) EXPECT_EQ(loader_keys.count(k), 1u) << k << ": no longer a key (" << why << ")";
+  for (const auto& [k, why] : kShippedExample) EXPECT_EQ(in_file.count(k), 1u) << k << ": no longer in the file (" << why << ")";
+
+  const Params d;
+  p.visibility.enabled = d.visibility.enabled;  // the kShippedExample keys
+  p.visibility.tle_files = d.visibility.tle_files;
+  p.visibility.stations = d.visibility.stations;
+  p.visibility.flags = d.visibility.flags;
+  EXPECT_TRUE(p.filter.kind == d.filter.kind) << "[filter]";
+  EXPECT_TRUE(p.filter.paper == d.filter.paper) << "[filter.paper]";
+  EXPECT_TRUE(p.filter.flight == d.filter.flight) << "[filter.flight]";
+  EXPECT_TRUE(p.calibration == d.calibration) << "[calibration]";
+  EXPECT_TRUE(p.program == d.program) << "[program]";
+  EXPECT_TRUE(p.executive == d.executive) << "[executive]";
+  EXPECT_TRUE(p.sim.error_model == d.sim.error_model) << "[sim.error_model]";
+  EXPECT_TRUE(p.sim.dynamics == d.sim.dynamics) << "[sim.dynamics]";
+  EXPECT_TRUE(p.sim == d.sim) << "[sim]";
+  EXPECT_TRUE(p.can == d.can) << "[can]";
+  EXPECT_TRUE(p.runtime == d.runtime) << "[runtime]";
+  EXPECT_TRUE(p.visibility == d.visibility) << "[visibility]";
+  EXPECT_TRUE(p.gpio == d.gpio) << "[gpio]";
+  EXPECT_TRUE(p == d) << "a Params block not listed above";
 }
 
 // The shipped file carries a working [visibility] example (the built-in

@@ -34,6 +34,7 @@ struct ExecutiveParams {
   double phase_margin_s = -0.001;       // target deadline relative to the sample (-: before it)
   double sample_wait_s = 0.015;         // capture window after the deadline (< period_s)
   double phase_gain = 0.3;              // tracking gain (acquisition takes the first error whole)
+  bool operator==(const ExecutiveParams&) const = default;
 };
 
 // Truth vehicle motion of the sim ([sim.dynamics]). `paper` flies the
@@ -64,6 +65,7 @@ struct SimDynamicsParams {
   double dispersion_sigma_dps = 0.05;
   double dispersion_fraction = 0.3;
   double staging_jitter_s = 3.0;        // dispersed, gravity-turn, combined
+  bool operator==(const SimDynamicsParams&) const = default;
 };
 
 // Sim HAL settings: the truth and gyro error model of the paper (eq. 3-4,
@@ -76,6 +78,7 @@ struct SimParams {
   Vec3 earth_rate_dps = Vec3::Zero();   // true rate on the pad
   SimErrorModelParams error_model{};    // estimation/filter_params.hpp
   SimDynamicsParams dynamics{};         // [sim.dynamics]
+  bool operator==(const SimParams&) const = default;
 };
 
 struct Params {
@@ -88,6 +91,9 @@ struct Params {
   protocol::RuntimeParams runtime{};    // [runtime] (protocol/can_params.hpp)
   visibility::VisibilityParams visibility{};  // [visibility] (visibility/flag_source.hpp)
   hal_linux::GpioParams gpio{};         // [gpio] (hal/gpio_params.hpp; used by bins-fw's libgpiod backend)
+  // Memberwise, every block: tests/firmware/config compares the shipped
+  // default.toml with the built-in defaults through it.
+  bool operator==(const Params&) const = default;
 };
 
 }  // namespace bins

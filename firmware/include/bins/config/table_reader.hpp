@@ -25,6 +25,10 @@ namespace bins::config {
 struct ErrorSink {
   std::string source;
   std::string message;
+  // When set, every key looked up (read or tested with has(), present or not)
+  // is appended as its dotted path, array items as "a.b[i].c": the loader's
+  // vocabulary, for tools and tests. Null in normal loads.
+  std::vector<std::string>* keys_looked_up = nullptr;
   bool failed() const { return !message.empty(); }
   void fail(const toml::node* where, const std::string& key, const std::string& what);
 };

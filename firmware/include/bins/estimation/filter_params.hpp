@@ -28,6 +28,7 @@ struct PaperFilterParams {
   MeasurementMatrix measurement_matrix = MeasurementMatrix::kIdentity;
   bool restart_at_stage = true;             // x <- program rate, P <- P0 at each stage start
   PaperFilterStart start = PaperFilterStart::kPowerOn;  // when the paper filter begins
+  bool operator==(const PaperFilterParams&) const = default;
 };
 
 // Time origin of the drift term domega/sqrt(t) (the paper is silent; the sim
@@ -80,6 +81,7 @@ struct FlightFilterParams {
   double max_variance_dps2 = 100.0;          // covariance diagonal bound
   double align_bias_sigma_dps = 0.01;        // aligned() once every bias 1-sigma is below this
   Vec3 earth_rate_dps = Vec3::Zero();        // true rate on the pad (Earth-rate projection)
+  bool operator==(const FlightFilterParams&) const = default;
 };
 
 // The ranges of [filter.flight] (config loader, FlightFilter::configure, docs).
@@ -126,6 +128,7 @@ struct FilterParams {
   FilterKind kind = FilterKind::kFlight;
   PaperFilterParams paper{};
   FlightFilterParams flight{};
+  bool operator==(const FilterParams&) const = default;
 };
 
 // Known calibration of the gyro triad, compensated before filtering:
@@ -134,6 +137,7 @@ struct FilterParams {
 struct GyroCalibration {
   Mat3 matrix = Mat3::Identity();
   Vec3 bias_dps = Vec3::Zero();
+  bool operator==(const GyroCalibration&) const = default;
 };
 
 
@@ -193,6 +197,7 @@ struct SimErrorModelParams {
     e.quantisation_lsb_dps = 0.07326;
     return e;
   }
+  bool operator==(const SimErrorModelParams&) const = default;
 };
 
 }  // namespace bins

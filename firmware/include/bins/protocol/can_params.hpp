@@ -38,6 +38,7 @@ struct CanParams {
   std::uint32_t command_id = 0x300;
   std::uint32_t max_frames_per_poll = 256;
   double reopen_interval_s = 0.2;
+  bool operator==(const CanParams&) const = default;
 };
 
 // [runtime] section: how bins-fw runs on Linux.
@@ -51,6 +52,7 @@ struct RuntimeParams {
   std::uint32_t rt_priority = 0;
   bool lock_memory = false;
   double stats_interval_s = 0.0;
+  bool operator==(const RuntimeParams&) const = default;
 };
 
 // Sets the interface name; false (unchanged) if empty or longer than kIfNameMax.

@@ -81,11 +81,13 @@ inline constexpr double kReloadWarnIntervalS = 1.0;
 struct VisibilityStationParams {
   std::string name;
   double lat_deg = 0.0, lon_deg = 0.0, alt_m = 0.0, mask_deg = 5.0;
+  bool operator==(const VisibilityStationParams&) const = default;
 };
 struct VisibilityFlagParams {
   std::string satellite;  // TLE name line (trimmed) or catalogue number
   std::string station;
   std::uint32_t bit = 0;  // 0..31
+  bool operator==(const VisibilityFlagParams&) const = default;
 };
 struct VisibilityParams {
   bool enabled = false;
@@ -97,6 +99,7 @@ struct VisibilityParams {
   std::uint32_t max_propagations_per_service = 400;  // [10, 100000]
   double propagation_cost_ns = 5000.0;  // target estimate used to turn budget_ns into propagations
   double max_tle_age_h = 72.0;        // [1, 8760]: a TLE whose epoch is farther from now is stale
+  bool operator==(const VisibilityParams&) const = default;
 };
 
 // [visibility] section; keys: enabled, tle_files, horizon_h, refresh_lead_h,

@@ -19,6 +19,7 @@ struct GpioOutputLine {
   std::uint32_t bit = 0;     // bit of the DiscreteIo output word (0..34)
   std::uint32_t offset = 0;  // line offset on the chip
   bool active_low = false;
+  bool operator==(const GpioOutputLine&) const = default;
 };
 
 struct GpioParams {
@@ -30,6 +31,7 @@ struct GpioParams {
   std::uint32_t liftoff_offset = 0;
   bool liftoff_active_low = true;  // umbilical pulls the line to ground
   double debounce_ms = 10.0;
+  bool operator==(const GpioParams&) const = default;
 };
 
 // Validates bits (<= 34, no duplicate bit or offset). Empty string when fine.
