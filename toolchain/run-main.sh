@@ -6,7 +6,9 @@
 #  2. the estimation matrix: every truth profile of sim_hal with a realistic
 #     gyro, both filters beside the hindsight oracle, RUNS runs per profile,
 #     the targets checked (tests/sim_hal/app/acceptance.py), a plot per profile;
-#  3. the ground-station visibility schedule of the shipped config's example.
+#  3. the ground-station visibility schedule of the shipped config's example;
+#  4. out/RESULTS.md (and tests/RESULTS.md): every figure, stamped
+#     (toolchain/make-results.py).
 # Usage: bash toolchain/run-main.sh [RUNS]   (default 200)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -52,6 +54,12 @@ echo "                    plots per profile: out/matrix/<profile>-<gyro>/<filter
 echo "                    +-3 sigma, NEES over time) and errors.png"
 echo "Run-0 traces: */errors.csv; run-0 gyro samples (bins-replay input): */gyro.csv"
 echo "Visibility: out/visibility/windows-24h.txt, timeline-24h.png, timeline-7d.png, windows-now.txt"
+
+# One results file (out/RESULTS.md and the committed tests/RESULTS.md) from
+# these outputs and the test suite's reports in build/host, stamped with the
+# commit; what has not run at this build is listed as "not run".
+echo
+/usr/bin/python3 toolchain/make-results.py
 if [ "$MATRIX_RC" -ne 0 ]; then
   echo "estimation matrix: some targets FAILED (out/matrix/acceptance.txt)" >&2
   exit 1

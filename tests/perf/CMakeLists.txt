@@ -20,10 +20,11 @@ target_link_libraries(bins_tick_cost_driver PRIVATE bins_executive bins_filter_b
 # tree's driver is an ARM binary the host valgrind cannot run).
 if(NOT CMAKE_CROSSCOMPILING)
   find_program(BINS_VALGRIND valgrind REQUIRED)
+  # The table also goes to tick_cost/report.md (toolchain/make-results.py reads it).
   add_test(NAME perf.tick_cost_callgrind
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tick_cost.py
-            --driver $<TARGET_FILE:bins_tick_cost_driver> --valgrind ${BINS_VALGRIND}
-            --out ${CMAKE_CURRENT_BINARY_DIR}/tick_cost --budget-flight 3000 --ceiling-flight 3700)
+    COMMAND bash -c "set -o pipefail; mkdir -p \"$1\" && /usr/bin/python3 \"$0\" --driver \"$2\" --valgrind \"$3\" --out \"$1\" --budget-flight 3000 --ceiling-flight 3700 | tee \"$1/report.md\""
+            ${CMAKE_CURRENT_SOURCE_DIR}/tick_cost.py ${CMAKE_CURRENT_BINARY_DIR}/tick_cost
+            $<TARGET_FILE:bins_tick_cost_driver> ${BINS_VALGRIND})
   set_tests_properties(perf.tick_cost_callgrind PROPERTIES LABELS "perf" TIMEOUT 300)
 endif()
 if(BINS_BUILD_BENCHMARKS_ENABLED)
@@ -41,9 +42,10 @@ target_link_libraries(bins_stack_hwm PRIVATE bins_executive bins_filter_bank bin
 # Needs the aarch64 tree the host suite builds (tests/system/cross fixture).
 if(NOT CMAKE_CROSSCOMPILING AND TARGET bins-fw AND TARGET bins-gyro-sim
    AND "aarch64-linux-gnu" IN_LIST BINS_CROSS_TARGETS)
+  # The report also goes to footprint.md (toolchain/make-results.py reads it).
   add_test(NAME perf.footprint_report
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/footprint_report.py --host ${CMAKE_BINARY_DIR}
-            --cross aarch64-linux-gnu=${CMAKE_BINARY_DIR}/cross/aarch64-linux-gnu --stack-limit 32768)
+    COMMAND bash -c "set -o pipefail; /usr/bin/python3 \"$0\" --host \"$1\" --cross \"aarch64-linux-gnu=$1/cross/aarch64-linux-gnu\" --stack-limit 32768 | tee \"$2\""
+            ${CMAKE_CURRENT_SOURCE_DIR}/footprint_report.py ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/footprint.md)
   set_tests_properties(perf.footprint_report PROPERTIES LABELS "perf;cross-build"
     FIXTURES_REQUIRED cross_aarch64-linux-gnu TIMEOUT 120)
 endif()

@@ -24,4 +24,7 @@ if [ "$S" = nominal ] || [ "$S" = faults ]; then
   [ $rc = 0 ] || [ $rc = 3 ] || { echo "bins-replay failed (rc $rc)"; exit 1; }
   args=(--replay-frames "$O/replay.log" --replay-report "$O/replay.err")
 fi
-exec /usr/bin/python3 "$SRC/tests/system/vcan/analyze_run.py" "$S" "$O" --dbc "$SRC/firmware/protocol/bins.dbc" "${args[@]}"
+# The analysis also goes to $O/report.txt (toolchain/make-results.py reads it).
+/usr/bin/python3 "$SRC/tests/system/vcan/analyze_run.py" "$S" "$O" --dbc "$SRC/firmware/protocol/bins.dbc" "${args[@]}" \
+  | tee "$O/report.txt"
+exit "${PIPESTATUS[0]}"

@@ -48,4 +48,6 @@ case $mode in
     session; rc=$? ;;
 esac
 [ "$rc" = 0 ] || { echo "soak: UML run failed (rc $rc)"; exit 1; }
-exec $PY "$SRC/tests/system/vcan/soak.py" check "$O" --dbc "$SRC/firmware/protocol/bins.dbc"
+# The check lines also go to $O/report.txt (toolchain/make-results.py reads it).
+$PY "$SRC/tests/system/vcan/soak.py" check "$O" --dbc "$SRC/firmware/protocol/bins.dbc" | tee "$O/report.txt"
+exit "${PIPESTATUS[0]}"
