@@ -200,6 +200,9 @@ def main():
               "ctest --test-dir build/host -L soak (600 s; longer: tests/README.md, \"Soak\")",
               [os.path.join(vc, "soak/report.txt")], "bin/bins-fw",
               lambda p: ["```"] + table_lines(p) + ["```"])
+    R.section("HIL: systemd image on the emulated flight computer (start-up, watchdog, restarts)",
+              "ctest --test-dir build/host -R 'hil\\.systemd'",
+              [os.path.join(b, "vm-run/systemd/systemd-report.md")], "cross/aarch64-linux-gnu/bin/bins-fw", verbatim)
     R.section("HIL: bins-bench against the emulated ARM64 flight computer",
               "ctest --test-dir build/host -R hil.bench",
               [os.path.join(b, "vm-run/hil/report.json"), os.path.join(b, "vm-run/hil/metrics.txt")],
