@@ -23,15 +23,9 @@ if(NOT CMAKE_CROSSCOMPILING)
   find_program(BINS_VALGRIND valgrind REQUIRED)
   # The table also goes to tick_cost/report.md (toolchain/make-results.py reads it).
   add_test(NAME perf.tick_cost_callgrind
-<<<<<<< HEAD
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tick_cost.py
-            --driver $<TARGET_FILE:bins_tick_cost_driver> --valgrind ${BINS_VALGRIND}
-            --out ${CMAKE_CURRENT_BINARY_DIR}/tick_cost --budget-flight 3000 --ceiling-flight 3400)
-=======
-    COMMAND bash -c "set -o pipefail; mkdir -p \"$1\" && /usr/bin/python3 \"$0\" --driver \"$2\" --valgrind \"$3\" --out \"$1\" --budget-flight 3000 --ceiling-flight 3700 | tee \"$1/report.md\""
+    COMMAND bash -c "set -o pipefail; mkdir -p \"$1\" && /usr/bin/python3 \"$0\" --driver \"$2\" --valgrind \"$3\" --out \"$1\" --budget-flight 3000 --ceiling-flight 3400 | tee \"$1/report.md\""
             ${CMAKE_CURRENT_SOURCE_DIR}/tick_cost.py ${CMAKE_CURRENT_BINARY_DIR}/tick_cost
             $<TARGET_FILE:bins_tick_cost_driver> ${BINS_VALGRIND})
->>>>>>> results
   set_tests_properties(perf.tick_cost_callgrind PROPERTIES LABELS "perf" TIMEOUT 300)
 endif()
 if(BINS_BUILD_BENCHMARKS_ENABLED)

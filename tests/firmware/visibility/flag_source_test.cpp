@@ -303,7 +303,11 @@ class LastWarning final : public bins::WarningSink {
   int n = 0;
 };
 
-std::string tmp_path(const char* name) { return ::testing::TempDir() + "/bins_vis_" + name; }
+// One file per test: ctest runs the cases of this binary in parallel.
+std::string tmp_path(const char* name) {
+  const auto* t = ::testing::UnitTest::GetInstance()->current_test_info();
+  return ::testing::TempDir() + "/bins_vis_" + t->test_suite_name() + "." + t->name() + "." + name;
+}
 
 void write_file(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".new";
