@@ -3,7 +3,7 @@
 # tests/system (vcan in User-Mode Linux, hil on the emulated flight computer,
 # cross builds), tests/perf and tests/fuzz.
 # Labels: unit (default), vcan, uml-qemu, hil, cross-build, sanitize, fuzz,
-# perf, acceptance, soak.
+# perf, acceptance, soak, lint.
 include(GoogleTest)
 
 # Shell-wrapped test commands run a target binary through this prefix: empty
@@ -63,3 +63,8 @@ if(BINS_BUILD_SIM)
   add_subdirectory(fuzz)
 endif()
 add_subdirectory(system)
+# Lint (tests/lint): the host tree's sources and compile_commands.json; not
+# repeated in cross trees.
+if(NOT CMAKE_CROSSCOMPILING AND BINS_BUILD_LINUX_HAL)
+  add_subdirectory(lint)
+endif()

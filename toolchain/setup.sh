@@ -24,7 +24,7 @@ host_pkgs=(
   libcli11-dev libtomlplusplus-dev libgpiod-dev gpiod
   gnuplot-nox valgrind python3 python3-sgp4 python3-skyfield python3-numpy
   python3-can python3-canmatrix
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format clang-tidy
   can-utils iproute2 kmod procps rt-tests user-mode-linux bc
 )
 cross_pkgs=(
