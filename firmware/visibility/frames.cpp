@@ -32,7 +32,7 @@ const char* to_string(StationError e) {
 
 StationError make_station(const char* name, double lat, double lon, double alt_m, double mask,
                           Station& out) {
-  const std::size_t n = name ? std::strlen(name) : 0;
+  const std::size_t n = name != nullptr ? std::strlen(name) : 0;
   if (n == 0 || n > kStationNameMax) return StationError::kName;
   if (!(lat >= -90.0 && lat <= 90.0)) return StationError::kLatitude;
   if (!(lon >= -180.0 && lon <= 360.0)) return StationError::kLongitude;
@@ -68,13 +68,13 @@ double elevation_rad(const Station& s, const Vec3d& r) {
   return std::asin(std::fmax(-1.0, std::fmin(1.0, sn)));
 }
 
-Vec3d teme_to_ecef_velocity(const Vec3d& v, const Vec3d& r_ecef, double g) {
-  return teme_to_ecef_velocity(v, r_ecef, std::cos(g), std::sin(g));
+Vec3d teme_to_ecef_velocity(const Vec3d& v_teme, const Vec3d& r_ecef_km, double gmst_rad) {
+  return teme_to_ecef_velocity(v_teme, r_ecef_km, std::cos(gmst_rad), std::sin(gmst_rad));
 }
 
-Vec3d teme_to_ecef_velocity(const Vec3d& v, const Vec3d& r_ecef, double cg, double sg) {
-  const Vec3d vr = teme_to_ecef(v, cg, sg);
-  return Vec3d{vr.x + kEarthRateRadS * r_ecef.y, vr.y - kEarthRateRadS * r_ecef.x, vr.z};
+Vec3d teme_to_ecef_velocity(const Vec3d& v_teme, const Vec3d& r_ecef_km, double cos_g, double sin_g) {
+  const Vec3d vr = teme_to_ecef(v_teme, cos_g, sin_g);
+  return Vec3d{vr.x + kEarthRateRadS * r_ecef_km.y, vr.y - kEarthRateRadS * r_ecef_km.x, vr.z};
 }
 
 double elevation_rad(const Station& s, const Vec3d& r, const Vec3d& v, double& rate) {

@@ -72,8 +72,8 @@ inline constexpr std::size_t kMaxFlagPairs = 128;
 inline constexpr std::size_t kMaxFlagEvents = 16384;  // flag changes per horizon
 inline constexpr double kSliceS = 3600.0;
 inline constexpr std::size_t kMaxTleFiles = 16;
-inline constexpr std::size_t kMaxTleTextBytes = 256 * 1024;  // all files of one set together
-inline constexpr std::size_t kReadChunkBytes = 16 * 1024;    // per read slice
+inline constexpr std::size_t kMaxTleTextBytes = std::size_t{256} * 1024;  // all files of one set together
+inline constexpr std::size_t kReadChunkBytes = std::size_t{16} * 1024;  // per read slice
 inline constexpr std::size_t kParsePerSlice = 16;            // TLEs per parse slice (~15 us each with SGP4 init)
 inline constexpr double kStaleWarnIntervalS = 600.0;
 inline constexpr double kReloadWarnIntervalS = 1.0;
@@ -106,7 +106,7 @@ struct VisibilityParams {
 // rejected. A relative tle_files entry is taken relative to the directory of
 // the config file (the reader's source name), so a config and its TLE files
 // can be installed side by side.
-void load_visibility_section(bins::config::TableReader& root, VisibilityParams& p);
+void load_visibility_section(bins::config::TableReader& root, VisibilityParams& out);
 
 struct InitReport {
   bool ok = false;
@@ -208,7 +208,7 @@ class VisibilityFlagSource final : public FlagSource {
   bool collect_events(const ElementSet& set, std::size_t& n);
   void fill_table(Table& t, std::size_t n);
   void run_build(std::uint64_t allowance);
-  bool map_flag(const ElementSet& e, std::size_t flag, Pair& out) const;
+  bool map_flag(const ElementSet& e, std::size_t i, Pair& out) const;  // i: index in p_.flags
   void check_age(double now_s);
   void reload_slice(double now_s, std::uint64_t allowance);
   void read_slice();

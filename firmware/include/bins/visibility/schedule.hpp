@@ -96,10 +96,10 @@ class Scheduler {
   // Sliced use (flag source): prepare the plane intervals for a span, then
   // search pairs one at a time. prepare_fast costs no propagation.
   ScheduleStatus prepare_fast(double start_s, double stop_s);
-  ScheduleStatus fast_pair(std::size_t sat, std::size_t station, WindowList& out);
+  ScheduleStatus fast_pair(std::size_t i, std::size_t k, WindowList& out);  // satellite i, station k
   // Only [lo, hi] (inside the prepared span); windows crossing lo or hi are
   // clipped there and flagged (the caller merges adjacent slices).
-  ScheduleStatus fast_pair(std::size_t sat, std::size_t station, WindowList& out, double lo, double hi);
+  ScheduleStatus fast_pair(std::size_t i, std::size_t k, WindowList& out, double lo, double hi);
   double span_start() const { return start_; }
   double span_stop() const { return stop_; }
 

@@ -51,10 +51,11 @@ class Sgp4 {
                           double ecco, double argpo, double inclo, double mo, double no_kozai,
                           double nodeo);
 
-  // Position/velocity in TEME at `tsince_min` minutes from epoch.
-  // On an error code other than kDecayed, r and v are not written.
-  // kDecayed is returned together with the (sub-surface) state, as Vallado does.
-  Sgp4Error propagate(double tsince_min, Vec3d& r_km, Vec3d& v_km_s) const;
+  // Position r_out (km) and velocity v_out (km/s) in TEME at `t` minutes
+  // from epoch (Vallado's tsince). On an error code other than kDecayed,
+  // r_out and v_out are not written. kDecayed is returned together with the
+  // (sub-surface) state, as Vallado does.
+  Sgp4Error propagate(double t, Vec3d& r_out, Vec3d& v_out) const;
 
   bool valid() const { return init_error_ == Sgp4Error::kNone; }
   bool deep_space() const { return method_deep_; }

@@ -38,6 +38,6 @@ std::string validate(const GpioParams& p);
 // [gpio] section: enabled, chip, debounce_ms, liftoff_offset (absent: no
 // lift-off input), liftoff_active_low, [[gpio.output]] {bit | signal, offset,
 // active_low}. Range-checked; unknown keys rejected.
-void load_gpio_section(bins::config::TableReader& root, GpioParams& p);
+void load_gpio_section(bins::config::TableReader& root, GpioParams& out);
 
 }  // namespace bins::hal_linux
