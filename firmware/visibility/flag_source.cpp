@@ -153,7 +153,7 @@ InitReport VisibilityFlagSource::init(const VisibilityParams& p, const std::vect
     }
     if (nbad > 8) r.warnings.push_back(p.tle_files[f] + ": " + std::to_string(nbad - 8) + " more bad TLE entries");
     for (std::size_t k = 0; k < n; ++k) {
-      Sgp4Error se;
+      Sgp4Error se{};
       const AddStatus a = set.con.add(tl[k], se);
       if (a == AddStatus::kDuplicateName)
         r.warnings.push_back(p.tle_files[f] + ": duplicate satellite '" + tl[k].name + "' (entry rejected)");

@@ -32,7 +32,7 @@ double brent_root(F&& f, double a, double b, double fa, double fb, double tol, b
     const double xm = 0.5 * (c - b);
     if (std::fabs(xm) <= tol1 || fb == 0.0) return b;
     if (std::fabs(e) >= tol1 && std::fabs(fa) > std::fabs(fb)) {
-      double p, q;
+      double p = 0.0, q = 0.0;
       const double s = fb / fa;
       if (a == c) {
         p = 2.0 * xm * s;

@@ -430,7 +430,7 @@ Sgp4Error Sgp4::init_elements(double epoch, double xbstar, double xndot, double 
           const double esq = eccsq;
           const double eoc = e * esq;
           const double g201 = -0.306 - (e - 0.64) * 0.440;
-          double g211, g310, g322, g410, g422, g520, g533, g521, g532;
+          double g211 = 0, g310 = 0, g322 = 0, g410 = 0, g422 = 0, g520 = 0, g533 = 0, g521 = 0, g532 = 0;
           if (e <= 0.65) {
             g211 = 3.616 - 13.2470 * e + 16.2900 * esq;
             g310 = -19.302 + 117.3900 * e - 228.4190 * esq + 156.5910 * eoc;

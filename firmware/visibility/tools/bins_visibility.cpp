@@ -150,7 +150,7 @@ bool load_tles(const std::vector<std::string>& files, std::string& err) {
     }
     if (n == 0) { err = "'" + path + "' holds no TLE"; return false; }
     for (std::size_t i = 0; i < n; ++i) {
-      bv::Sgp4Error se;
+      bv::Sgp4Error se{};
       const bv::AddStatus a = g_con.add(g_tles[i], se);
       if (a == bv::AddStatus::kDuplicateName) { err = path + ": duplicate satellite name '" + g_tles[i].name + "'"; return false; }
       if (a == bv::AddStatus::kFull) { err = "more than 256 satellites"; return false; }
