@@ -44,7 +44,7 @@ bool GpiodDiscrete::open(const GpioParams& p, hal::Clock& clock, std::string& er
   // through the first line's request handle, so lines requested one by one
   // would silently keep their initial level (seen on the PL061: only line 0
   // followed the firmware). Together they also change in one ioctl.
-  gpiod_line_bulk bulk;
+  gpiod_line_bulk bulk{};
   gpiod_line_bulk_init(&bulk);
   int initial[16] = {};
   for (std::uint32_t i = 0; i < p.num_outputs; ++i) {
@@ -122,7 +122,7 @@ hal::Status GpiodDiscrete::write_outputs(std::uint64_t word) {
   std::uint64_t mask = 0;
   for (std::uint32_t i = 0; i < p_.num_outputs; ++i) mask |= 1ull << p_.outputs[i].bit;
   if (have_written_ && ((word ^ last_word_) & mask) == 0) return hal::Status::kOk;
-  gpiod_line_bulk bulk;
+  gpiod_line_bulk bulk{};
   gpiod_line_bulk_init(&bulk);
   int values[16] = {};
   for (std::uint32_t i = 0; i < p_.num_outputs; ++i) {

@@ -141,9 +141,11 @@ struct FlagSourceCounters {
   std::uint64_t warnings_suppressed = 0;       // by the rate limit
 };
 
-class VisibilityFlagSource final : public FlagSource {
+// raw_, text_ and tables_[].ev are read only below their counts (never
+// zero-filled: 1 MB of untouched pages until used).
+class VisibilityFlagSource final : public FlagSource {  // NOLINT(cppcoreguidelines-pro-type-member-init)
  public:
-  VisibilityFlagSource() = default;
+  VisibilityFlagSource() = default;  // NOLINT(cppcoreguidelines-pro-type-member-init)
   ~VisibilityFlagSource() override;  // closes a TLE file left open by an unfinished update
   VisibilityFlagSource(const VisibilityFlagSource&) = delete;
   VisibilityFlagSource& operator=(const VisibilityFlagSource&) = delete;
@@ -181,7 +183,7 @@ class VisibilityFlagSource final : public FlagSource {
     double t;
     std::uint32_t mask;  // flags from t on
   };
-  struct Table {
+  struct Table {  // NOLINT(cppcoreguidelines-pro-type-member-init): ev read below n only
     Event ev[kMaxFlagEvents];
     std::size_t n = 0;
     double start = 0, stop = 0;
@@ -194,8 +196,8 @@ class VisibilityFlagSource final : public FlagSource {
   // A TLE set with its mapping onto the flag bits.
   struct ElementSet {
     Constellation con;
-    Pair pairs[kMaxFlagPairs];
-    double epoch_s[kMaxFlagPairs];  // the pair's TLE epoch, UTC
+    Pair pairs[kMaxFlagPairs]{};
+    double epoch_s[kMaxFlagPairs]{};  // the pair's TLE epoch, UTC
     std::size_t npairs = 0;
   };
   enum class Reload : std::uint8_t { kIdle, kRead, kParse, kMap, kBuild };

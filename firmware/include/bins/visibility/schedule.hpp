@@ -85,7 +85,7 @@ struct ScheduleFault {
   Sgp4Error error = Sgp4Error::kNone;
 };
 
-class Scheduler {
+class Scheduler {  // NOLINT(cppcoreguidelines-pro-type-member-init): pool_ read below pool_n_ only
  public:
   // Both arrays must outlive the scheduler. `c` must be grouped (group()).
   ScheduleStatus bind(const Constellation* c, const Station* stations, std::size_t n_stations);
