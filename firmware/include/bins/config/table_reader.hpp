@@ -34,6 +34,9 @@ class TableReader {
   // `table` may be null (section absent): every optional read keeps its default.
   TableReader(const toml::table* table, std::string path, ErrorSink& err);
   ~TableReader();
+  // A view of one table: sub() returns a new one (elided), never a copy.
+  TableReader(const TableReader&) = delete;
+  TableReader& operator=(const TableReader&) = delete;
 
   TableReader sub(std::string_view key);
   bool has(std::string_view key) const;

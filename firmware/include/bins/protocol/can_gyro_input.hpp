@@ -33,6 +33,7 @@ namespace bins::protocol {
 class CanGyroInput final : public hal::GyroInput, public hal::SampleWait {
  public:
   CanGyroInput(hal::CanIface& bus, const CanParams& params);
+  ~CanGyroInput() override = default;
   CanGyroInput(const CanGyroInput&) = delete;
   CanGyroInput& operator=(const CanGyroInput&) = delete;
 
