@@ -18,7 +18,7 @@ void load_visibility_section(bins::config::TableReader& root, VisibilityParams& 
   const std::size_t slash = src.rfind('/');
   if (slash != std::string::npos)
     for (std::string& f : p.tle_files)
-      if (!f.empty() && f[0] != '/') f = src.substr(0, slash + 1) + f;
+      if (!f.empty() && f[0] != '/') f.insert(0, src, 0, slash + 1);
   t.number("horizon_h", p.horizon_h, 1.0, 168.0);
   t.number("refresh_lead_h", p.refresh_lead_h, 0.1, 167.0);
   t.integer("max_propagations_per_service", p.max_propagations_per_service, 10, 100000);

@@ -582,8 +582,8 @@ ScheduleStatus Scheduler::fast(double start, double stop, WindowList& out) {
   for (std::size_t i = 0; i < c_->size(); ++i) {
     for (std::size_t k = 0; k < nst_; ++k) {
       const ScheduleStatus s = fast_pair(i, k, out);
-      if (s == ScheduleStatus::kCapacity) worst = s;
-      else if (s != ScheduleStatus::kOk && worst == ScheduleStatus::kOk) worst = s;
+      // Capacity overrides; otherwise the first error is kept.
+      if (s == ScheduleStatus::kCapacity || (s != ScheduleStatus::kOk && worst == ScheduleStatus::kOk)) worst = s;
       if (s == ScheduleStatus::kSgp4Error) break;
     }
   }
@@ -595,7 +595,7 @@ ScheduleStatus Scheduler::fast(double start, double stop, WindowList& out) {
 // ---------------------------------------------------------------------------
 namespace {
 long days_from_civil(long y, unsigned m, unsigned d) {
-  y -= m <= 2;
+  y -= m <= 2 ? 1 : 0;
   const long era = (y >= 0 ? y : y - 399) / 400;
   const unsigned yoe = static_cast<unsigned>(y - era * 400);
   const unsigned doy = (153 * (m > 2 ? m - 3 : m + 9) + 2) / 5 + d - 1;

@@ -354,7 +354,10 @@ std::size_t parse_tle_buffer_skip_bad(const char* data, std::size_t len, Tle* ou
 namespace {
 // Mantissa/exponent form used for nddot and bstar: " 12345-3".
 bool format_exp(double v, char* out8) {
-  if (v == 0.0) { std::memcpy(out8, " 00000-0", 8); return true; }
+  if (v == 0.0) {
+    std::memcpy(out8, " 00000-0", 8);  // NOLINT(bugprone-not-null-terminated-result): a field, not a string
+    return true;
+  }
   const double a = std::fabs(v);
   int e = static_cast<int>(std::floor(std::log10(a))) + 1;
   long m = std::lround(a / std::pow(10.0, e) * 1e5);

@@ -283,8 +283,8 @@ int main(int argc, char** argv) {
   if (in.tles.empty()) return fail("at least one --tle FILE (or --config) is required");
   if (in.stations.empty() && stations.empty()) return fail("at least one --station (or --config) is required");
   if (start.empty()) return fail("--start is required");
-  if (!stations.empty() && !app.count("--min-elevation")) return fail("--min-elevation is required");
-  if (!app.count("--duration-h")) return fail("--duration-h is required");
+  if (!stations.empty() && app.count("--min-elevation") == 0) return fail("--min-elevation is required");
+  if (app.count("--duration-h") == 0) return fail("--duration-h is required");
   if (!(duration_h > 0.0) || duration_h > bv::kMaxSpanS / 3600.0)
     return fail("--duration-h must be in (0, 744] hours");
   if (format == "png" && out.empty()) return fail("--format png needs --out FILE.png");
@@ -372,7 +372,7 @@ int main(int argc, char** argv) {
       const bv::Window& w = g_windows[i];
       std::snprintf(buf, sizeof buf, "\"%s\",\"%s\",%s,%s,%.4f,%s,%d,%d\n", g_con.sat(w.sat).tle.name,
                     st[w.station].name, iso(w.aos_s).c_str(), iso(w.los_s).c_str(), w.max_el_deg,
-                    iso(w.max_el_time_s).c_str(), w.aos_clipped, w.los_clipped);
+                    iso(w.max_el_time_s).c_str(), w.aos_clipped ? 1 : 0, w.los_clipped ? 1 : 0);
       o << buf;
     }
   } else {

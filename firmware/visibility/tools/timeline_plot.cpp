@@ -93,7 +93,10 @@ void profile_blocks(std::ostream& g, const TimelineInput& in) {
   const double dt = std::clamp(span / 6000.0, 5.0, 60.0);
   char b[96];
   g << "$el << EOD\n";
-  for (double t = in.start_s; t <= in.stop_s; t += dt) {
+  // Times from an integer count: no rounding accumulated over the span.
+  const auto steps = static_cast<long>(std::floor(span / dt));
+  for (long k = 0; k <= steps; ++k) {
+    const double t = in.start_s + static_cast<double>(k) * dt;
     const double e = elevation_deg(s, st, t);
     if (std::isnan(e)) g << "\n";  // a gap between passes
     else { std::snprintf(b, sizeof b, "%.3f %.4f\n", t, e); g << b; }
@@ -205,7 +208,8 @@ std::string write_timeline_png(const TimelineInput& in, const std::string& png) 
   }
   const std::string log = std::string(path) + ".log";
   const std::string cmd = "gnuplot " + shq(path) + " 2>" + shq(log);
-  if (std::system(cmd.c_str()) != 0)
+  // The command is gnuplot on this tool's own script, paths quoted by shq().
+  if (std::system(cmd.c_str()) != 0)  // NOLINT(cert-env33-c)
     return std::string("gnuplot failed (script ") + path + ", messages " + log +
            "); is gnuplot installed? (toolchain/setup.sh)";
   std::remove(path);

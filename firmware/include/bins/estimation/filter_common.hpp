@@ -77,7 +77,7 @@ class StageTracker {
     if (!in_flight || !std::isfinite(flight_time_s)) return false;
     // Stage starts are strictly increasing (program_ok), so a later stage
     // begins only once the next start is reached: no scan before that.
-    const auto next = static_cast<std::size_t>(stage_ + 1);
+    const auto next = static_cast<std::size_t>(stage_) + 1;
     if (next >= p.num_stages || !(flight_time_s >= p.stages[next].start_s)) return false;
     const int s = p.stage_at(flight_time_s);
     if (s > stage_) {
