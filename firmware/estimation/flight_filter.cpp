@@ -460,6 +460,7 @@ double FlightFilter::drift_regressor(const FilterInput& in) const {
 
 template <bool D>
 StepResult FlightFilter::step_models(const FilterInput& in) {
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-member-init): mix_predict fills it before any read (not zeroed per step)
   std::array<FlightInnovation, 2> v;
   const Vec3 zc = in.has_measurement ? Vec3(cal_inv_ * (in.z_dps - cal_bias_)) : Vec3::Zero();
   const double hd = D ? drift_regressor(in) : 0.0;
