@@ -42,7 +42,9 @@ fi
 
 log=$(mktemp); trap 'rm -f "$log"' EXIT
 status=0
-"$rct" -clang-tidy-binary "$(command -v "$ct")" -p "$build" -j "${TIDY_JOBS:-2}" -quiet \
+# -Wno-error: the build's -Werror would make clang's warnings errors that
+# .clang-tidy cannot select; WarningsAsErrors makes the selected ones fail.
+"$rct" -clang-tidy-binary "$(command -v "$ct")" -p "$build" -j "${TIDY_JOBS:-2}" -quiet -extra-arg=-Wno-error \
   -header-filter "$files" "$files" 2>&1 | sed 's/\x1b\[[0-9;]*m//g' >"$log" || status=$?
 # Findings, once each (a header's finding repeats for every unit including it).
 mapfile -t found < <(grep -E '^[^ ]+:[0-9]+:[0-9]+: (warning|error): ' "$log" | LC_ALL=C sort -u)
