@@ -342,7 +342,7 @@ bool FlightFilter::persistent_motion(const std::array<FlightInnovation, 2>& v) {
   bool same = true;
   std::array<int, 3> sign{};
   for (int i = 0; i < 3; ++i) {
-    // NOLINTNEXTLINE(cppcoreguidelines-init-variables): initialised from a lane (clang-tidy 14 misses vector subscripts)
+    // NOLINTNEXTLINE(cppcoreguidelines-init-variables): set from a lane (a clang-tidy 14 miss)
     const double nu = v[half(i)].nu_mix[lane(i)];
     if (sq(nu) / v[half(i)].s_mix[lane(i)] <= big) continue;
     sign[i] = nu > 0.0 ? 1 : -1;
@@ -485,7 +485,7 @@ StepResult FlightFilter::step_models(const FilterInput& in) {
       // and leave the sample out: the next one is inside the opened gate).
       bool take = true;
       for (int i = 0; i < 3; ++i) {
-        // NOLINTNEXTLINE(cppcoreguidelines-init-variables): initialised from a lane (clang-tidy 14 misses vector subscripts)
+        // NOLINTNEXTLINE(cppcoreguidelines-init-variables): set from a lane (a clang-tidy 14 miss)
         const double nu = v[half(i)].nu_mix[lane(i)];
         if (d2a[i] > params_.gate_chi2 / 3.0) take = take && agrees_with_run(i, nu);
       }
@@ -494,7 +494,7 @@ StepResult FlightFilter::step_models(const FilterInput& in) {
         for (int l = 0; l < 2; ++l) {
           const int i = h == 0 ? l : 2;
           const bool big = d2a[i] > params_.gate_chi2 / 3.0;
-          // NOLINTNEXTLINE(cppcoreguidelines-init-variables): initialised from a lane (clang-tidy 14 misses vector subscripts)
+          // NOLINTNEXTLINE(cppcoreguidelines-init-variables): set from a lane (a clang-tidy 14 miss)
           const double nu2 = sq(v[h].nu_mix[l]);
           add[l] = big ? (take ? nu2 : std::min(nu2, sq(gated_nu_[i]))) : 0.0;
           kick[l] = big ? 1.0 : 0.0;
