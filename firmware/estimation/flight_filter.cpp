@@ -506,6 +506,7 @@ bool FlightFilter::reopen_for_motion(std::array<FlightInnovation, 2>& v, const d
   const Consts& c = consts_;
   bool take = true;
   for (int i = 0; i < 3; ++i) {
+    // NOLINTNEXTLINE(cppcoreguidelines-init-variables): set from a lane (a clang-tidy 14 miss)
     const double nu = v[half(i)].nu_mix[lane(i)];
     if (d2a[i] > params_.gate_chi2 / 3.0) take = take && agrees_with_run(i, nu);
   }
@@ -514,6 +515,7 @@ bool FlightFilter::reopen_for_motion(std::array<FlightInnovation, 2>& v, const d
     for (int l = 0; l < 2; ++l) {
       const int i = h == 0 ? l : 2;
       const bool big = d2a[i] > params_.gate_chi2 / 3.0;
+      // NOLINTNEXTLINE(cppcoreguidelines-init-variables): set from a lane (a clang-tidy 14 miss)
       const double nu2 = sq(v[h].nu_mix[l]);
       add[l] = big ? (take ? nu2 : std::min(nu2, sq(gated_nu_[i]))) : 0.0;
       kick[l] = big ? 1.0 : 0.0;
@@ -557,6 +559,7 @@ void FlightFilter::finish_step(bool motion) {
 
 template <bool D>
 StepResult FlightFilter::step_models(const FilterInput& in) {
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-member-init): mix_predict fills it before any read (not zeroed per step)
   std::array<FlightInnovation, 2> v;
   const Vec3 zc = in.has_measurement ? Vec3(cal_inv_ * (in.z_dps - cal_bias_)) : Vec3::Zero();
   const double hd = D ? drift_regressor(in) : 0.0;
