@@ -36,7 +36,8 @@ class SystemdHooks final : public app::LoopHooks {
  public:
   SystemdHooks() {
     if (sd_.init(true) != hal::Status::kOk) {
-      std::fprintf(stderr, "bins-fw: warning: sd_notify unavailable (NOTIFY_SOCKET/WATCHDOG_USEC malformed or socket failed)\n");
+      std::fprintf(
+          stderr, "bins-fw: warning: sd_notify unavailable (NOTIFY_SOCKET/WATCHDOG_USEC malformed or socket failed)\n");
     }
   }
   void ready() override { sd_.ready(); }
@@ -64,8 +65,8 @@ bool open_can(hal_linux::SocketCanIface& sock, const protocol::CanParams& can) {
     return false;
   }
   if (st != hal::Status::kOk) {
-    std::fprintf(stderr, "bins-fw: warning: %s: %s; retrying every %.3f s\n", can.interface.data(),
-                 hal::to_string(st), can.reopen_interval_s);
+    std::fprintf(stderr, "bins-fw: warning: %s: %s; retrying every %.3f s\n", can.interface.data(), hal::to_string(st),
+                 can.reopen_interval_s);
   }
   std::fprintf(stderr, "bins-fw: socketcan %s: kernel filter %s, timestamps %s, overflow counting %s\n",
                can.interface.data(), sock.kernel_filter() ? "yes" : "no (user space)",

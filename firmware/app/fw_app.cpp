@@ -39,14 +39,13 @@ void print_counters(const char* tag, const Executive& ex, const protocol::CanGyr
                "commands=%llu commands_rejected=%llu published=%llu tx_full=%llu tx_down=%llu "
                "down_events=%llu reopens=%llu max_cycle_ms=%.3f max_lateness_ms=%.3f visibility=0x%08x\n",
                tag, (ull)c.ticks, to_string(ex.mode()), (ull)c.samples_received, (ull)c.samples_accepted,
-               (ull)c.rejected_total(), (ull)c.rejected_invalid, (ull)c.rejected_gate,
-               (ull)c.rejected_sequence, (ull)c.sequence_gaps, (ull)c.slips, (ull)c.overruns,
-               (ull)g.bad_crc, (ull)g.bad_length, (ull)g.unknown_id, (ull)g.bus_errors,
-               (ull)g.dropped_overflow, (ull)gyro.command_counters().accepted,
-               (ull)gyro.command_counters().rejected, (ull)out.counters().published,
-               (ull)out.counters().tx_full, (ull)out.counters().tx_down, (ull)can.down_events,
-               (ull)can.reopens, static_cast<double>(c.max_cycle_ns) / 1e6,
-               static_cast<double>(c.max_lateness_ns) / 1e6, static_cast<unsigned>(ex.last_published().visibility));
+               (ull)c.rejected_total(), (ull)c.rejected_invalid, (ull)c.rejected_gate, (ull)c.rejected_sequence,
+               (ull)c.sequence_gaps, (ull)c.slips, (ull)c.overruns, (ull)g.bad_crc, (ull)g.bad_length,
+               (ull)g.unknown_id, (ull)g.bus_errors, (ull)g.dropped_overflow, (ull)gyro.command_counters().accepted,
+               (ull)gyro.command_counters().rejected, (ull)out.counters().published, (ull)out.counters().tx_full,
+               (ull)out.counters().tx_down, (ull)can.down_events, (ull)can.reopens,
+               static_cast<double>(c.max_cycle_ns) / 1e6, static_cast<double>(c.max_lateness_ns) / 1e6,
+               static_cast<unsigned>(ex.last_published().visibility));
 }
 
 // The loop's own timing, for comparison with the platform's (cyclictest):

@@ -26,25 +26,25 @@ namespace bins::app {
 
 // What the composition root hands the firmware. Not owned; all outlive the run.
 struct Backends {
-  hal::Clock* clock = nullptr;          // required: monotonic deadlines, UTC for the flags
-  hal::CanIface* can = nullptr;         // required: the flight bus (gyro in, estimates out)
-  hal::DiscreteIo* discretes = nullptr; // optional: lift-off in, flags/heartbeat out
+  hal::Clock* clock = nullptr;           // required: monotonic deadlines, UTC for the flags
+  hal::CanIface* can = nullptr;          // required: the flight bus (gyro in, estimates out)
+  hal::DiscreteIo* discretes = nullptr;  // optional: lift-off in, flags/heartbeat out
 };
 
 // Called from the loop (systemd notification in bins-fw). Must not block.
 class LoopHooks {
  public:
   virtual ~LoopHooks() = default;
-  virtual void ready() {}                     // the loop is about to run
+  virtual void ready() {}                       // the loop is about to run
   virtual void on_tick(hal::MonoNs /*now*/) {}  // after every tick's publish
-  virtual void stopping() {}                  // the loop has ended
+  virtual void stopping() {}                    // the loop has ended
 };
 
 struct RunOptions {
-  std::uint64_t once = 0;                          // 0: until stop
+  std::uint64_t once = 0;                            // 0: until stop
   const volatile std::sig_atomic_t* stop = nullptr;  // set by a signal handler: end the loop
   volatile std::sig_atomic_t* reload = nullptr;      // set by SIGHUP: take updated TLE files (cleared here)
-  LoopHooks* hooks = nullptr;                      // optional
+  LoopHooks* hooks = nullptr;                        // optional
 };
 
 // Real-time scheduling and memory locking from [runtime] (warnings only).

@@ -1,8 +1,8 @@
 #include "bins/config/config_loader.hpp"
 
+#include <toml++/toml.h>
 #include <fstream>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "bins/config/table_reader.hpp"
 #include "load_sections.hpp"
@@ -32,12 +32,16 @@ std::string pre_check(const std::string& t, const std::string& source) {
     return s.str();
   };
   auto key_start = [](char c) {
-    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
-           c == '-' || c == '"' || c == '\'';
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+           c == '"' || c == '\'';
   };
   for (std::size_t i = 0; i < n; ++i) {  // every byte, strings and comments included
     const auto c = static_cast<unsigned char>(t[i]);
-    if (c == '\n') { ++line; line_start = i + 1; continue; }
+    if (c == '\n') {
+      ++line;
+      line_start = i + 1;
+      continue;
+    }
     if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7F) return fail(i, "control character");
     if (c >= 0x80) return fail(i, "non-ASCII character (config files are ASCII)");
   }
@@ -45,7 +49,12 @@ std::string pre_check(const std::string& t, const std::string& source) {
   line_start = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const auto c = static_cast<unsigned char>(t[i]);
-    if (c == '\n') { ++line; line_start = i + 1; at_line_start = true; continue; }
+    if (c == '\n') {
+      ++line;
+      line_start = i + 1;
+      at_line_start = true;
+      continue;
+    }
     if (c == ' ' || c == '\t' || c == '\r') continue;
     const bool first = at_line_start;
     at_line_start = false;
@@ -58,14 +67,26 @@ std::string pre_check(const std::string& t, const std::string& source) {
       const char q = t[i];
       i += multi ? 3 : 1;
       for (; i < n; ++i) {
-        if (q == '"' && t[i] == '\\') { ++i; continue; }
-        if (t[i] == '\n') { if (!multi) break; ++line; line_start = i + 1; continue; }
+        if (q == '"' && t[i] == '\\') {
+          ++i;
+          continue;
+        }
+        if (t[i] == '\n') {
+          if (!multi) break;
+          ++line;
+          line_start = i + 1;
+          continue;
+        }
         if (t[i] == q && (!multi || (i + 2 < n && t[i + 1] == q && t[i + 2] == q))) {
           if (multi) i += 2;
           break;
         }
       }
-      if (i < n && t[i] == '\n') { ++line; line_start = i + 1; at_line_start = true; }
+      if (i < n && t[i] == '\n') {
+        ++line;
+        line_start = i + 1;
+        at_line_start = true;
+      }
       continue;
     }
     if (c == '[' && first && depth == 0) {  // table header
@@ -83,8 +104,8 @@ std::string pre_check(const std::string& t, const std::string& source) {
 }
 }  // namespace
 
-ConfigResult load_config_string(const std::string& toml_text, const std::string& source_name,
-                                Params& out, std::vector<std::string>* keys_looked_up) {
+ConfigResult load_config_string(const std::string& toml_text, const std::string& source_name, Params& out,
+                                std::vector<std::string>* keys_looked_up) {
   ConfigResult res;
   if (const std::string bad = pre_check(toml_text, source_name); !bad.empty()) {
     res.error = bad;

@@ -102,7 +102,8 @@ void load_sim_section(TableReader& root, Params& p) {
     SimErrorModelParams& e = s.error_model;
     ErrorModelPreset preset = ErrorModelPreset::kPaper;  // first: the other keys override it
     m.enumeration("preset", preset, {"paper", "adis16350"});
-    if (m.has("preset")) e = preset == ErrorModelPreset::kAdis16350 ? SimErrorModelParams::adis16350() : SimErrorModelParams{};
+    if (m.has("preset"))
+      e = preset == ErrorModelPreset::kAdis16350 ? SimErrorModelParams::adis16350() : SimErrorModelParams{};
     m.number("scale_factor_sigma", e.scale_factor_sigma, 0.0, 0.5);
     m.number("misalignment_sigma_deg", e.misalignment_sigma_deg, 0.0, 10.0);
     m.enumeration("misalignment_units", e.misalignment_units, {"radians", "degrees-as-number"});

@@ -22,7 +22,6 @@ std::string validate(const GpioParams& p) {
   return {};
 }
 
-
 void load_gpio_section(bins::config::TableReader& root, GpioParams& out) {
   if (!root.has("gpio")) return;
   bins::config::TableReader t = root.sub("gpio");

@@ -1,9 +1,9 @@
 #include "bins/config/table_reader.hpp"
 
+#include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <toml++/toml.h>
 
 namespace bins::config {
 
@@ -65,7 +65,10 @@ void TableReader::number(std::string_view key, double& v, double lo, double hi) 
   std::optional<double> d;
   if (n->is_floating_point()) d = n->as_floating_point()->get();
   else if (n->is_integer()) d = static_cast<double>(n->as_integer()->get());
-  if (!d) { fail(key, "must be a number"); return; }
+  if (!d) {
+    fail(key, "must be a number");
+    return;
+  }
   if (!std::isfinite(*d) || *d < lo || *d > hi) {
     std::ostringstream s;
     s << "value " << *d << " out of range " << range_text(lo, hi);
@@ -86,22 +89,22 @@ void TableReader::positive(std::string_view key, double& v, double hi) {
   v = tmp;
 }
 
-void TableReader::integer_signed(std::string_view key, std::int64_t& v, std::int64_t lo,
-                                 std::int64_t hi) {
+void TableReader::integer_signed(std::string_view key, std::int64_t& v, std::int64_t lo, std::int64_t hi) {
   const toml::node* n = get(key);
   if (n == nullptr) return;
-  if (!n->is_integer()) { fail(key, "must be an integer"); return; }
+  if (!n->is_integer()) {
+    fail(key, "must be an integer");
+    return;
+  }
   const std::int64_t x = n->as_integer()->get();
   if (x < lo || x > hi) {
-    fail(key, "value " + std::to_string(x) + " out of range [" + std::to_string(lo) + ", " +
-                  std::to_string(hi) + "]");
+    fail(key, "value " + std::to_string(x) + " out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return;
   }
   v = x;
 }
 
-void TableReader::integer(std::string_view key, std::uint32_t& v, std::uint32_t lo,
-                          std::uint32_t hi) {
+void TableReader::integer(std::string_view key, std::uint32_t& v, std::uint32_t lo, std::uint32_t hi) {
   std::int64_t x = v;
   integer_signed(key, x, lo, hi);
   v = static_cast<std::uint32_t>(x);
@@ -116,14 +119,20 @@ void TableReader::integer64(std::string_view key, std::uint64_t& v) {
 void TableReader::boolean(std::string_view key, bool& v) {
   const toml::node* n = get(key);
   if (n == nullptr) return;
-  if (!n->is_boolean()) { fail(key, "must be true or false"); return; }
+  if (!n->is_boolean()) {
+    fail(key, "must be true or false");
+    return;
+  }
   v = n->as_boolean()->get();
 }
 
 void TableReader::string(std::string_view key, std::string& v, std::size_t max_len) {
   const toml::node* n = get(key);
   if (n == nullptr) return;
-  if (!n->is_string()) { fail(key, "must be a string"); return; }
+  if (!n->is_string()) {
+    fail(key, "must be a string");
+    return;
+  }
   const std::string& s = n->as_string()->get();
   if (s.size() > max_len) {
     fail(key, "string longer than " + std::to_string(max_len) + " characters");
@@ -132,19 +141,20 @@ void TableReader::string(std::string_view key, std::string& v, std::size_t max_l
   v = s;
 }
 
-void TableReader::choice(std::string_view key, int& index,
-                         std::initializer_list<std::string_view> choices) {
+void TableReader::choice(std::string_view key, int& index, std::initializer_list<std::string_view> choices) {
   choice(key, index, choices.begin(), choices.size());
 }
 
-void TableReader::choice(std::string_view key, int& index, const std::string_view* choices,
-                         std::size_t n) {
+void TableReader::choice(std::string_view key, int& index, const std::string_view* choices, std::size_t n) {
   std::string s;
   const bool present = has(key);
   string(key, s, 64);
   if (!present || err_.failed()) return;
   for (std::size_t i = 0; i < n; ++i) {
-    if (choices[i] == s) { index = static_cast<int>(i); return; }
+    if (choices[i] == s) {
+      index = static_cast<int>(i);
+      return;
+    }
   }
   std::string allowed;
   for (std::size_t i = 0; i < n; ++i) allowed += (allowed.empty() ? "\"" : ", \"") + std::string(choices[i]) + "\"";
@@ -199,23 +209,31 @@ void TableReader::mat3(std::string_view key, Mat3& v, double lo, double hi) {
       m(static_cast<int>(r), c) = x[c];
     }
   }
-  if (!ok) { fail(key, "must be a 3x3 array of numbers ([[a,b,c],[d,e,f],[g,h,i]])"); return; }
+  if (!ok) {
+    fail(key, "must be a 3x3 array of numbers ([[a,b,c],[d,e,f],[g,h,i]])");
+    return;
+  }
   v = m;
 }
 
-void TableReader::string_array(std::string_view key, std::vector<std::string>& out,
-                               std::size_t max_items) {
+void TableReader::string_array(std::string_view key, std::vector<std::string>& out, std::size_t max_items) {
   const toml::node* n = get(key);
   if (n == nullptr) return;
   const toml::array* a = n->as_array();
-  if (a == nullptr) { fail(key, "must be an array of strings"); return; }
+  if (a == nullptr) {
+    fail(key, "must be an array of strings");
+    return;
+  }
   if (a->size() > max_items) {
     fail(key, "more than " + std::to_string(max_items) + " entries");
     return;
   }
   std::vector<std::string> tmp;
   for (const toml::node& e : *a) {
-    if (!e.is_string()) { fail(key, "must be an array of strings"); return; }
+    if (!e.is_string()) {
+      fail(key, "must be an array of strings");
+      return;
+    }
     tmp.push_back(e.as_string()->get());
   }
   out = std::move(tmp);

@@ -51,17 +51,30 @@ V lanes(const Vec3& v, int h) { return h == 0 ? V{v[0], v[1]} : V{v[2], v[2]}; }
 // double and broadcasts it at every use (two instructions), here they are
 // vector memory operands. Same values, same arithmetic.
 enum LaneConst : int {
-  kOne = 0, kMinusHalf, kLikCap, kBig, kMinProb, kShift, kLog2e,
+  kOne = 0,
+  kMinusHalf,
+  kLikCap,
+  kBig,
+  kMinProb,
+  kShift,
+  kLog2e,
   kPoly  // kPoly + i: the coefficient of f^i in 2^f, i = 0..7
 };
-alignas(16) const V kLaneConsts[kPoly + 8] = {
-    {1.0, 1.0}, {-0.5, -0.5}, {1400.0, 1400.0}, {1e300, 1e300}, {kMinProbability, kMinProbability},
-    {6755399441055744.0, 6755399441055744.0},  // 1.5 * 2^52
-    {1.4426950408889634, 1.4426950408889634},  // log2(e)
-    {1.0, 1.0}, {0.6931471805599453, 0.6931471805599453}, {0.2402265069591007, 0.2402265069591007},
-    {0.05550410866482158, 0.05550410866482158}, {0.009618129107628477, 0.009618129107628477},
-    {0.0013333558146428443, 0.0013333558146428443}, {1.5403530393381606e-4, 1.5403530393381606e-4},
-    {1.525273380405984e-5, 1.525273380405984e-5}};
+alignas(16) const V kLaneConsts[kPoly + 8] = {{1.0, 1.0},
+                                              {-0.5, -0.5},
+                                              {1400.0, 1400.0},
+                                              {1e300, 1e300},
+                                              {kMinProbability, kMinProbability},
+                                              {6755399441055744.0, 6755399441055744.0},  // 1.5 * 2^52
+                                              {1.4426950408889634, 1.4426950408889634},  // log2(e)
+                                              {1.0, 1.0},
+                                              {0.6931471805599453, 0.6931471805599453},
+                                              {0.2402265069591007, 0.2402265069591007},
+                                              {0.05550410866482158, 0.05550410866482158},
+                                              {0.009618129107628477, 0.009618129107628477},
+                                              {0.0013333558146428443, 0.0013333558146428443},
+                                              {1.5403530393381606e-4, 1.5403530393381606e-4},
+                                              {1.525273380405984e-5, 1.525273380405984e-5}};
 const V* lane_consts() {
   const V* k = kLaneConsts;
   asm("" : "+r"(k));  // the compiler no longer knows the values behind k
@@ -169,7 +182,7 @@ template <bool D>
 // Each model's innovation and its variance, and the mixture's.
 template <bool D>
 [[gnu::noinline]] void innovate(const FlightModels& __restrict a, const Consts& __restrict c, V z, double hd,
-              FlightInnovation& __restrict v) {
+                                FlightInnovation& __restrict v) {
   V nu_mix{}, s_mix{};
   for (int j = 0; j < M; ++j) {
     V phw = a.pww[j] + a.pwb[j], phb = a.pwb[j] + a.pbb[j], hx = a.xw[j] + a.xb[j];
@@ -381,6 +394,7 @@ bool FlightFilter::persistent_motion(const std::array<FlightInnovation, 2>& v) {
   bool same = true;
   std::array<int, 3> sign{};
   for (int i = 0; i < 3; ++i) {
+    // NOLINTNEXTLINE(cppcoreguidelines-init-variables): set from a lane (a clang-tidy 14 miss)
     const double nu = v[half(i)].nu_mix[lane(i)];
     if (sq(nu) / v[half(i)].s_mix[lane(i)] <= big) continue;
     sign[i] = nu > 0.0 ? 1 : -1;
@@ -440,8 +454,8 @@ void FlightFilter::check() {
     FlightModels& a = m_[half(i)];
     const int l = lane(i);
     for (int j = 0; j < M; ++j) {
-      const double sum = a.xw[j][l] + a.xb[j][l] + a.xd[j][l] + a.pww[j][l] + a.pwb[j][l] + a.pbb[j][l] +
-                         a.pwd[j][l] + a.pbd[j][l] + a.pdd[j][l];
+      const double sum = a.xw[j][l] + a.xb[j][l] + a.xd[j][l] + a.pww[j][l] + a.pwb[j][l] + a.pbb[j][l] + a.pwd[j][l] +
+                         a.pbd[j][l] + a.pdd[j][l];
       const bool fault = !std::isfinite(sum) || a.pww[j][l] < 0.0 || a.pbb[j][l] < 0.0 || a.pdd[j][l] < 0.0;
       a.pww[j][l] = std::min(a.pww[j][l], top);
       a.pbb[j][l] = std::min(a.pbb[j][l], top);

@@ -10,15 +10,20 @@ namespace bins {
 
 namespace {
 enum WarnClass : int {
-  kWarnSlip = 0, kWarnOverrun, kWarnReject, kWarnSequence, kWarnSilence, kWarnTx, kWarnInput,
-  kWarnCommand, kNumWarnClasses
+  kWarnSlip = 0,
+  kWarnOverrun,
+  kWarnReject,
+  kWarnSequence,
+  kWarnSilence,
+  kWarnTx,
+  kWarnInput,
+  kWarnCommand,
+  kNumWarnClasses
 };
 // The capture window is bounded by its deadline; this bounds the wake-ups in it.
 constexpr int kMaxCaptureWaits = 8;
 
-std::uint32_t sat32(std::uint64_t v) {
-  return v > 0xFFFFFFFFull ? 0xFFFFFFFFu : static_cast<std::uint32_t>(v);
-}
+std::uint32_t sat32(std::uint64_t v) { return v > 0xFFFFFFFFull ? 0xFFFFFFFFu : static_cast<std::uint32_t>(v); }
 }  // namespace
 
 Executive::Executive(const ExecutiveParams& params, const ExecutiveWiring& wiring)
@@ -33,9 +38,8 @@ ExecStatus Executive::start_at(hal::MonoNs start_ns) {
   if (w_.clock == nullptr || w_.gyro == nullptr || w_.output == nullptr || w_.filter == nullptr) {
     return ExecStatus::kNotWired;
   }
-  if (!(p_.period_s > 0.0) || p_.max_samples_per_tick < 1 ||
-      p_.max_samples_per_tick > kMaxSamplesPerTick || !(p_.sample_wait_s >= 0.0) ||
-      !(p_.sample_wait_s < p_.period_s)) {
+  if (!(p_.period_s > 0.0) || p_.max_samples_per_tick < 1 || p_.max_samples_per_tick > kMaxSamplesPerTick ||
+      !(p_.sample_wait_s >= 0.0) || !(p_.sample_wait_s < p_.period_s)) {
     return ExecStatus::kBadParams;
   }
   period_ns_ = std::llround(p_.period_s * kNsPerS);
@@ -49,9 +53,7 @@ ExecStatus Executive::start_at(hal::MonoNs start_ns) {
   return ExecStatus::kOk;
 }
 
-double Executive::filter_time_s(hal::MonoNs t) const {
-  return static_cast<double>(t - sensor_origin_ns_) / kNsPerS;
-}
+double Executive::filter_time_s(hal::MonoNs t) const { return static_cast<double>(t - sensor_origin_ns_) / kNsPerS; }
 
 void Executive::warn(int cls, hal::MonoNs now, const char* fmt, ...) {
   static_assert(kNumWarnClasses == kWarnClasses, "one throttle slot per warning class");
@@ -117,8 +119,8 @@ void Executive::run_cycle(hal::MonoNs deadline, hal::MonoNs wake) {
     counters_.slips += static_cast<std::uint64_t>(missed);
     advance += missed;
     health_ |= health_mask(kHealthSlip);
-    warn(kWarnSlip, wake, "slip: woke %.3f ms late, %lld deadline(s) skipped",
-         static_cast<double>(lateness) / 1e6, static_cast<long long>(missed));
+    warn(kWarnSlip, wake, "slip: woke %.3f ms late, %lld deadline(s) skipped", static_cast<double>(lateness) / 1e6,
+         static_cast<long long>(missed));
   }
   next_deadline_ += advance * period_ns_;
 
@@ -162,7 +164,10 @@ void Executive::drain_gyro(hal::MonoNs now) {
   bool more = true;
   for (; n < p_.max_samples_per_tick; ++n) {
     const hal::Status st = w_.gyro->poll(s);
-    if (st == hal::Status::kEmpty) { more = false; break; }
+    if (st == hal::Status::kEmpty) {
+      more = false;
+      break;
+    }
     if (st != hal::Status::kOk) {
       more = false;
       ++counters_.input_errors;
@@ -252,9 +257,7 @@ void Executive::read_commands(hal::MonoNs now) {
           warn(kWarnCommand, now, "reset-to-align ignored: in flight");
         }
         break;
-      case hal::Command::kNone:
-        ++counters_.commands_ignored;
-        break;
+      case hal::Command::kNone: ++counters_.commands_ignored; break;
     }
   }
 }
@@ -269,9 +272,7 @@ void Executive::read_discretes() {
   const std::uint32_t rises = in.rises[hal::kInLiftoff];
   if (rises != liftoff_rises_seen_) {
     liftoff_rises_seen_ = rises;
-    if (p_.liftoff_from_discrete && !lifted_off_ && !liftoff_pending_) {
-      trigger_liftoff(in.rise_ns[hal::kInLiftoff]);
-    }
+    if (p_.liftoff_from_discrete && !lifted_off_ && !liftoff_pending_) { trigger_liftoff(in.rise_ns[hal::kInLiftoff]); }
   }
 }
 
@@ -377,8 +378,8 @@ void Executive::account_step(const hal::GyroSample& s, StepResult r) {
       ++reject_run_;
       good_run_ = 0;
       health_ |= health_mask(kHealthInvalidSample);
-      warn(kWarnReject, s.t_ns, "sample seq %u invalid (non-finite or beyond %.0f deg/s)",
-           s.seq & 0xFFu, p_.max_abs_rate_dps);
+      warn(kWarnReject, s.t_ns, "sample seq %u invalid (non-finite or beyond %.0f deg/s)", s.seq & 0xFFu,
+           p_.max_abs_rate_dps);
       break;
   }
 }
@@ -404,8 +405,8 @@ void Executive::publish(hal::MonoNs now) {
   hal::EstimateMessage& m = last_msg_;
   m.t_ns = sample_this_tick_ ? newest_sample_ns_ : now;
   m.tick = static_cast<std::uint32_t>(counters_.ticks);
-  m.flight_time_s = lifted_off_ ? static_cast<double>(m.t_ns - liftoff_ns_) / kNsPerS
-                                : std::numeric_limits<double>::quiet_NaN();
+  m.flight_time_s =
+      lifted_off_ ? static_cast<double>(m.t_ns - liftoff_ns_) / kNsPerS : std::numeric_limits<double>::quiet_NaN();
   const Vec3 x = w_.filter->rate_dps();
   const Vec3 sg = w_.filter->sigma_dps();
   for (int i = 0; i < 3; ++i) {

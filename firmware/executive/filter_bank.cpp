@@ -15,9 +15,15 @@ struct FilterBank::Impl {
 FilterBank::FilterBank(const Params& p) : impl_(std::make_unique<Impl>()) {
   Impl& i = *impl_;
   FilterConfigStatus s = i.paper.configure(p.filter.paper, p.program, p.calibration);
-  if (s != FilterConfigStatus::kOk && i.failed == nullptr) { i.status = s; i.failed = "paper"; }
+  if (s != FilterConfigStatus::kOk && i.failed == nullptr) {
+    i.status = s;
+    i.failed = "paper";
+  }
   s = i.flight.configure(p.filter.flight, p.program, p.calibration);
-  if (s != FilterConfigStatus::kOk && i.failed == nullptr) { i.status = s; i.failed = "flight"; }
+  if (s != FilterConfigStatus::kOk && i.failed == nullptr) {
+    i.status = s;
+    i.failed = "flight";
+  }
 }
 
 FilterBank::~FilterBank() = default;

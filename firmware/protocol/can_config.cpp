@@ -25,10 +25,10 @@ void load_can_section(TableReader& root, protocol::CanParams& p) {
   if (!t.failed() && !protocol::set_interface(p, ifname.c_str())) {
     t.fail("interface", "must be 1.." + std::to_string(protocol::kIfNameMax) + " characters");
   }
-  std::uint32_t* ids[] = {&p.gyro_id, &p.rate_id, &p.sigma_id, &p.status_id, &p.counters_id, &p.command_id,
-                          &p.tick_id, &p.start_id};
-  const char* names[] = {"gyro_id", "rate_id", "sigma_id", "status_id", "counters_id", "command_id",
-                         "tick_id", "start_id"};
+  std::uint32_t* ids[] = {&p.gyro_id,     &p.rate_id,    &p.sigma_id, &p.status_id,
+                          &p.counters_id, &p.command_id, &p.tick_id,  &p.start_id};
+  const char* names[] = {"gyro_id",     "rate_id",    "sigma_id", "status_id",
+                         "counters_id", "command_id", "tick_id",  "start_id"};
   constexpr std::size_t kIds = sizeof names / sizeof names[0];
   for (std::size_t i = 0; i < kIds; ++i) t.integer(names[i], *ids[i], 0, 0x7FF);
   for (std::size_t i = 0; i < kIds && !t.failed(); ++i) {

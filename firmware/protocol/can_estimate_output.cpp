@@ -5,8 +5,7 @@
 
 namespace bins::protocol {
 
-CanEstimateOutput::CanEstimateOutput(hal::CanIface& bus, const CanParams& params)
-    : bus_(bus), p_(params) {}
+CanEstimateOutput::CanEstimateOutput(hal::CanIface& bus, const CanParams& params) : bus_(bus), p_(params) {}
 
 hal::Status CanEstimateOutput::send(hal::CanFrame& f, std::uint32_t id, std::size_t dlc) {
   f.id = id;

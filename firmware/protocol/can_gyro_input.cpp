@@ -23,8 +23,14 @@ void CanGyroInput::handle(const hal::CanFrame& f) {
   if (!f.extended && f.id == p_.gyro_id) {
     GyroPayload g;
     const DecodeStatus st = decode_gyro(f.data.data(), f.dlc, g);
-    if (st == DecodeStatus::kBadLength) { ++gyro_counters_.bad_length; return; }
-    if (st != DecodeStatus::kOk) { ++gyro_counters_.bad_crc; return; }
+    if (st == DecodeStatus::kBadLength) {
+      ++gyro_counters_.bad_length;
+      return;
+    }
+    if (st != DecodeStatus::kOk) {
+      ++gyro_counters_.bad_crc;
+      return;
+    }
     if (have_seq_) {
       const auto delta = static_cast<std::int8_t>(static_cast<std::uint8_t>(g.seq - (wide_seq_ & 0xFFu)));
       wide_seq_ = static_cast<std::uint32_t>(static_cast<std::int64_t>(wide_seq_) + delta);

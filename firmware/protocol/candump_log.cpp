@@ -155,8 +155,7 @@ class EndOfTimeClock final : public hal::Clock {
 };
 }  // namespace
 
-CandumpGyro gyro_from_candump(const char* data, std::size_t size, const std::string& source,
-                              const CanParams& params) {
+CandumpGyro gyro_from_candump(const char* data, std::size_t size, const std::string& source, const CanParams& params) {
   CandumpGyro res;
   std::vector<CandumpRecord> recs;
   const CandumpLoad ld = parse_candump_text(data, size, source, recs);

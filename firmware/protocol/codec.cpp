@@ -77,14 +77,10 @@ constexpr MessageDef msg(const char* name, std::uint32_t id, std::uint8_t dlc, s
   return MessageDef{name, id, dlc, data_id, s, N};
 }
 constexpr MessageDef kMessages[kNumMessages] = {
-    msg("GyroSample", 0x100, 8, 0x01, kGyroSignals),
-    msg("BinsRate", 0x210, 8, 0x00, kRateSignals),
-    msg("BinsSigma", 0x211, 8, 0x02, kSigmaSignals),
-    msg("BinsStatus", 0x212, 8, 0x03, kStatusSignals),
-    msg("BinsCounters", 0x213, 8, 0x00, kCounterSignals),
-    msg("BinsCommand", 0x300, 4, 0x04, kCommandSignals),
-    msg("BinsTick", 0x214, 8, 0x05, kTickSignals),
-    msg("BinsStart", 0x215, 8, 0x06, kStartSignals),
+    msg("GyroSample", 0x100, 8, 0x01, kGyroSignals),      msg("BinsRate", 0x210, 8, 0x00, kRateSignals),
+    msg("BinsSigma", 0x211, 8, 0x02, kSigmaSignals),      msg("BinsStatus", 0x212, 8, 0x03, kStatusSignals),
+    msg("BinsCounters", 0x213, 8, 0x00, kCounterSignals), msg("BinsCommand", 0x300, 4, 0x04, kCommandSignals),
+    msg("BinsTick", 0x214, 8, 0x05, kTickSignals),        msg("BinsStart", 0x215, 8, 0x06, kStartSignals),
 };
 static_assert(kStatusSignals[2].length == kHealthWireBits, "the Health signal carries every health bit");
 static_assert(kStatusSignals[0].length == 2 && static_cast<int>(Mode::kDegraded) <= 3, "Mode is 2 bits");
@@ -109,9 +105,7 @@ constexpr std::uint64_t to_bits(const SignalDef& s, std::int64_t raw) {
 }
 
 // NaN marker: the most negative raw for signed signals, all ones for unsigned.
-constexpr std::uint64_t nan_raw(const SignalDef& s) {
-  return s.is_signed ? (1ull << (s.length - 1)) : mask(s.length);
-}
+constexpr std::uint64_t nan_raw(const SignalDef& s) { return s.is_signed ? (1ull << (s.length - 1)) : mask(s.length); }
 
 // The conversions proper, shared by the public phys_to_raw/raw_to_phys (any
 // signal) and the per-message encoders/decoders below, which inline them with
@@ -159,7 +153,9 @@ constexpr std::array<std::uint8_t, 256> kCrcTable = make_crc_table();
 // of the generic get_raw/put_raw/phys_to_raw/raw_to_phys (tests/firmware/protocol
 // checks the two against each other).
 template <Message M>
-constexpr const MessageDef& mdef() { return kMessages[static_cast<int>(M)]; }
+constexpr const MessageDef& mdef() {
+  return kMessages[static_cast<int>(M)];
+}
 
 template <Message M, std::size_t I>
 constexpr const SignalDef& sdef() {
@@ -172,7 +168,8 @@ constexpr const SignalDef& sdef() {
 // CRC over data_id then bytes 0..N-1 of the frame word (unrolled: a fold
 // over the byte indices, as -O2 keeps short loops rolled).
 template <std::size_t... I>
-[[gnu::always_inline]] inline std::uint8_t crc8_word_bytes(std::uint8_t data_id, std::uint64_t w, std::index_sequence<I...>) {
+[[gnu::always_inline]] inline std::uint8_t crc8_word_bytes(std::uint8_t data_id, std::uint64_t w,
+                                                           std::index_sequence<I...>) {
   std::uint8_t crc = kCrcTable[static_cast<std::uint8_t>(0xFFu ^ data_id)];
   ((crc = kCrcTable[static_cast<std::uint8_t>(crc ^ static_cast<std::uint8_t>(w >> (8 * I)))]), ...);
   return static_cast<std::uint8_t>(crc ^ 0xFFu);
@@ -285,9 +282,7 @@ std::uint64_t gather(const std::uint8_t* buf, unsigned first, unsigned last) {
 std::uint64_t get_raw(const std::uint8_t* buf, const SignalDef& s) {
   if (s.length == 0) return 0;
   const unsigned first = span_first(s), last = span_last(s), shift = s.start_bit % 8u;
-  if (last - first < 8u && shift + s.length <= 64u) {
-    return (gather(buf, first, last) >> shift) & mask(s.length);
-  }
+  if (last - first < 8u && shift + s.length <= 64u) { return (gather(buf, first, last) >> shift) & mask(s.length); }
   std::uint64_t v = 0;
   for (std::uint8_t i = 0; i < s.length; ++i) {
     const unsigned bit = s.start_bit + i;
@@ -346,9 +341,8 @@ std::size_t encode_rate(const EstimatePayload& in, std::uint8_t* buf, std::size_
 
 std::size_t encode_sigma(const EstimatePayload& in, std::uint8_t* buf, std::size_t cap) {
   constexpr Message M = Message::kSigma;
-  return store<M>(put_phys<M, 0>(in.sigma_dps[0]) | put_phys<M, 1>(in.sigma_dps[1]) |
-                      put_phys<M, 2>(in.sigma_dps[2]) | put_int<M, 3>(in.counter & 0xFu) |
-                      put_int<M, 4>(in.valid ? 1u : 0u),
+  return store<M>(put_phys<M, 0>(in.sigma_dps[0]) | put_phys<M, 1>(in.sigma_dps[1]) | put_phys<M, 2>(in.sigma_dps[2]) |
+                      put_int<M, 3>(in.counter & 0xFu) | put_int<M, 4>(in.valid ? 1u : 0u),
                   buf, cap);
 }
 
@@ -375,9 +369,9 @@ DecodeStatus decode_sigma(const std::uint8_t* buf, std::size_t len, EstimatePayl
 
 std::size_t encode_status(const StatusPayload& in, std::uint8_t* buf, std::size_t cap) {
   constexpr Message M = Message::kStatus;
-  return store<M>(put_int<M, 0>(in.mode) | put_int<M, 1>(in.counter) | put_int<M, 2>(in.health) |
-                      put_int<M, 3>(in.visibility),
-                  buf, cap);
+  return store<M>(
+      put_int<M, 0>(in.mode) | put_int<M, 1>(in.counter) | put_int<M, 2>(in.health) | put_int<M, 3>(in.visibility), buf,
+      cap);
 }
 
 DecodeStatus decode_status(const std::uint8_t* buf, std::size_t len, StatusPayload& out) {

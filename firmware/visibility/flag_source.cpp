@@ -31,7 +31,8 @@ const char* errno_text(int e) {
     case ELOOP: return "too many symbolic links";
     case ENAMETOOLONG: return "name too long";
     case EIO: return "I/O error";
-    case EMFILE: case ENFILE: return "too many open files";
+    case EMFILE:
+    case ENFILE: return "too many open files";
     default: return "open/read failed";
   }
 }
@@ -65,8 +66,8 @@ bool VisibilityFlagSource::map_flag(const ElementSet& e, std::size_t i, Pair& ou
   return true;
 }
 
-InitReport VisibilityFlagSource::init(const VisibilityParams& p, const std::vector<std::string>& texts,
-                                      hal::UtcNs now, WarningSink* warnings) {
+InitReport VisibilityFlagSource::init(const VisibilityParams& p, const std::vector<std::string>& texts, hal::UtcNs now,
+                                      WarningSink* warnings) {
   InitReport r;
   p_ = p;
   sink_ = warnings;
@@ -143,8 +144,7 @@ InitReport VisibilityFlagSource::init(const VisibilityParams& p, const std::vect
     std::size_t n = 0;
     TleParseError errs[8];
     const std::size_t room = kMaxSatellites - set.con.size();
-    const std::size_t nbad =
-        parse_tle_buffer_skip_bad(texts[f].data(), texts[f].size(), tl.data(), room, n, errs, 8);
+    const std::size_t nbad = parse_tle_buffer_skip_bad(texts[f].data(), texts[f].size(), tl.data(), room, n, errs, 8);
     for (std::size_t k = 0; k < std::min<std::size_t>(nbad, 8); ++k) {
       char b[256];
       std::snprintf(b, sizeof b, "%s:%u: TLE line %u, field '%s': %s (entry rejected)", p.tle_files[f].c_str(),
@@ -158,7 +158,8 @@ InitReport VisibilityFlagSource::init(const VisibilityParams& p, const std::vect
       if (a == AddStatus::kDuplicateName)
         r.warnings.push_back(p.tle_files[f] + ": duplicate satellite '" + tl[k].name + "' (entry rejected)");
       else if (a == AddStatus::kSgp4)
-        r.warnings.push_back(p.tle_files[f] + ": satellite '" + tl[k].name + "': " + to_string(se) + " (entry rejected)");
+        r.warnings.push_back(p.tle_files[f] + ": satellite '" + tl[k].name + "': " + to_string(se) +
+                             " (entry rejected)");
       else if (a == AddStatus::kFull)
         r.warnings.push_back(p.tle_files[f] + ": more than 256 satellites (rest rejected)");
     }
@@ -185,8 +186,7 @@ InitReport VisibilityFlagSource::init(const VisibilityParams& p, const std::vect
     return r;
   }
   begin_build(s, 0);
-  while (run_slice()) {
-  }
+  while (run_slice()) {}
   if (c_.capacity_errors != 0) {
     r.error = "visibility: schedule capacity exceeded (reduce horizon_h or mappings)";
     return r;
@@ -294,9 +294,8 @@ bool VisibilityFlagSource::collect_events(const ElementSet& set, std::size_t& n)
 
 // raw_[0..n) -> the change list `t` over [bstart_, bstop_) (OR per bit).
 void VisibilityFlagSource::fill_table(Table& t, std::size_t n) {
-  std::sort(raw_, raw_ + n, [](const RawEvent& a, const RawEvent& b) {
-    return a.t != b.t ? a.t < b.t : a.delta > b.delta;
-  });
+  std::sort(raw_, raw_ + n,
+            [](const RawEvent& a, const RawEvent& b) { return a.t != b.t ? a.t < b.t : a.delta > b.delta; });
   int cnt[32] = {};
   std::uint32_t mask = 0;
   t.n = 0;
@@ -323,8 +322,7 @@ void VisibilityFlagSource::finish_build() {
     format_iso8601_ms(f.t_s, t);
     if (f.error != Sgp4Error::kNone)
       reject("satellite '%s' cannot be propagated at %s: %s", set.con.sat(f.sat).tle.name, t, to_string(f.error));
-    else
-      reject("schedule capacity exceeded (reduce horizon_h or mappings)");
+    else reject("schedule capacity exceeded (reduce horizon_h or mappings)");
     return;
   }
   std::size_t n = 0;
@@ -349,14 +347,17 @@ void VisibilityFlagSource::finish_build() {
   for (std::size_t k = 0; k < set.npairs; ++k) oldest = std::min(oldest, set.epoch_s[k]);
   char e[25] = "-";
   if (set.npairs > 0) format_iso8601_ms(oldest, e);
-  warn(kWarnReload, now_s_, "TLE update taken: %zu satellites, %zu flag pairs, oldest mapped epoch %s",
-       set.con.size(), set.npairs, e);
+  warn(kWarnReload, now_s_, "TLE update taken: %zu satellites, %zu flag pairs, oldest mapped epoch %s", set.con.size(),
+       set.npairs, e);
   next_age_check_s_ = 0.0;  // re-check the ages at the next service()
 }
 
 std::uint32_t VisibilityFlagSource::flags(hal::UtcNs now, bool& valid) {
   ++c_.flag_calls;
-  if (!p_.enabled) { valid = true; return 0; }
+  if (!p_.enabled) {
+    valid = true;
+    return 0;
+  }
   Table& t = tables_[active_];
   const double s = static_cast<double>(now) / 1e9;
   if (!have_active_ || !(s >= t.start) || !(s < t.stop)) {
@@ -373,8 +374,8 @@ std::uint32_t VisibilityFlagSource::flags(hal::UtcNs now, bool& valid) {
   int steps = 0;
   while (t.cursor + 1 < t.n && t.ev[t.cursor + 1].t <= s) {
     if (++steps > 8) {
-      const Event* e = std::upper_bound(t.ev + t.cursor, t.ev + t.n, s,
-                                        [](double v, const Event& x) { return v < x.t; });
+      const Event* e =
+          std::upper_bound(t.ev + t.cursor, t.ev + t.n, s, [](double v, const Event& x) { return v < x.t; });
       t.cursor = static_cast<std::size_t>(e - t.ev) - 1;
       break;
     }
@@ -383,9 +384,7 @@ std::uint32_t VisibilityFlagSource::flags(hal::UtcNs now, bool& valid) {
   return t.ev[t.cursor].mask;
 }
 
-std::uint32_t VisibilityFlagSource::health() const {
-  return stale_mask_ != 0 ? health_mask(kHealthTleStale) : 0u;
-}
+std::uint32_t VisibilityFlagSource::health() const { return stale_mask_ != 0 ? health_mask(kHealthTleStale) : 0u; }
 
 void VisibilityFlagSource::run_build(std::uint64_t allowance) {
   std::uint64_t used = 0;
@@ -413,9 +412,8 @@ void VisibilityFlagSource::service(hal::UtcNs now, std::int64_t budget_ns) {
     begin_build(s, cur_);
   }
   const double by_budget = budget_ns > 0 ? static_cast<double>(budget_ns) / p_.propagation_cost_ns : 0.0;
-  const std::uint64_t allowance =
-      std::max<std::uint64_t>(1, std::min<std::uint64_t>(p_.max_propagations_per_service,
-                                                         static_cast<std::uint64_t>(by_budget)));
+  const std::uint64_t allowance = std::max<std::uint64_t>(
+      1, std::min<std::uint64_t>(p_.max_propagations_per_service, static_cast<std::uint64_t>(by_budget)));
   if (update) reload_slice(s, allowance);
   else run_build(allowance);
 }
@@ -434,7 +432,10 @@ void VisibilityFlagSource::check_age(double s) {
     const double age = s - e.epoch_s[k];
     if (!(std::fabs(age) <= lim)) {
       m |= 1u << e.pairs[k].bit;
-      if (worst == e.npairs || std::fabs(age) > std::fabs(worst_age)) { worst = k; worst_age = age; }
+      if (worst == e.npairs || std::fabs(age) > std::fabs(worst_age)) {
+        worst = k;
+        worst_age = age;
+      }
     }
   }
   stale_mask_ = m;
@@ -495,8 +496,8 @@ void VisibilityFlagSource::reject(const char* fmt, ...) {
   sets_[1 - cur_].con.clear();
   sets_[1 - cur_].npairs = 0;
   ++c_.reloads_rejected;
-  warn(kWarnReload, now_s_, "TLE update rejected, the %zu-satellite set in service is kept: %s",
-       sets_[cur_].con.size(), why);
+  warn(kWarnReload, now_s_, "TLE update rejected, the %zu-satellite set in service is kept: %s", sets_[cur_].con.size(),
+       why);
 }
 
 void VisibilityFlagSource::reload_slice(double s, std::uint64_t allowance) {
@@ -535,9 +536,15 @@ void VisibilityFlagSource::read_slice() {
   if (rl_fd_ < 0) {
     // O_NONBLOCK: opening a FIFO must not wait for a writer; non-regular files are refused.
     rl_fd_ = ::open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (rl_fd_ < 0) { reject("%s: cannot open: %s", path, errno_text(errno)); return; }
+    if (rl_fd_ < 0) {
+      reject("%s: cannot open: %s", path, errno_text(errno));
+      return;
+    }
     struct stat st {};
-    if (::fstat(rl_fd_, &st) != 0 || !S_ISREG(st.st_mode)) { reject("%s: not a regular file", path); return; }
+    if (::fstat(rl_fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+      reject("%s: not a regular file", path);
+      return;
+    }
     if (static_cast<std::uint64_t>(st.st_size) > kMaxTleTextBytes - text_n_) {
       reject("%s: %lld bytes, more than the %zu left of the %zu-byte TLE buffer", path,
              static_cast<long long>(st.st_size), kMaxTleTextBytes - text_n_, kMaxTleTextBytes);
@@ -555,7 +562,8 @@ void VisibilityFlagSource::read_slice() {
   if (got > 0) {
     text_n_ += static_cast<std::size_t>(got);
     c_.reload_bytes += static_cast<std::uint64_t>(got);
-    if (text_n_ == kMaxTleTextBytes) reject("%s: more than the %zu-byte TLE buffer (file growing?)", path, kMaxTleTextBytes);
+    if (text_n_ == kMaxTleTextBytes)
+      reject("%s: more than the %zu-byte TLE buffer (file growing?)", path, kMaxTleTextBytes);
     return;
   }
   ::close(rl_fd_);
@@ -568,7 +576,10 @@ void VisibilityFlagSource::parse_slice() {
   ElementSet& e = sets_[1 - cur_];
   for (std::size_t k = 0; k < kParsePerSlice; ++k) {
     if (rl_file_ >= p_.tle_files.size()) {
-      if (e.con.size() == 0) { reject("no TLE in the files"); return; }
+      if (e.con.size() == 0) {
+        reject("no TLE in the files");
+        return;
+      }
       rl_ = Reload::kMap;
       return;
     }
@@ -589,8 +600,14 @@ void VisibilityFlagSource::parse_slice() {
     }
     Sgp4Error se = Sgp4Error::kNone;
     const AddStatus a = e.con.add(t, se);
-    if (a == AddStatus::kDuplicateName) { reject("%s:%u: duplicate satellite '%s'", path, rl_cur_.entry_line, t.name); return; }
-    if (a == AddStatus::kFull) { reject("%s:%u: more than %zu satellites", path, rl_cur_.entry_line, kMaxSatellites); return; }
+    if (a == AddStatus::kDuplicateName) {
+      reject("%s:%u: duplicate satellite '%s'", path, rl_cur_.entry_line, t.name);
+      return;
+    }
+    if (a == AddStatus::kFull) {
+      reject("%s:%u: more than %zu satellites", path, rl_cur_.entry_line, kMaxSatellites);
+      return;
+    }
     if (a == AddStatus::kSgp4) {
       reject("%s:%u: satellite '%s': SGP4 rejects the elements at epoch: %s", path, rl_cur_.entry_line, t.name,
              to_string(se));

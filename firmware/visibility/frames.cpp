@@ -9,8 +9,8 @@ double gmst82(double unix_s) {
   // Vallado's gstime with the Julian-century argument formed from Unix time
   // directly (J2000.0 = 946728000 s), which keeps full double precision.
   const double tut1 = (unix_s - 946728000.0) / (86400.0 * 36525.0);
-  double temp = -6.2e-6 * tut1 * tut1 * tut1 + 0.093104 * tut1 * tut1 +
-                (876600.0 * 3600 + 8640184.812866) * tut1 + 67310.54841;
+  double temp =
+      -6.2e-6 * tut1 * tut1 * tut1 + 0.093104 * tut1 * tut1 + (876600.0 * 3600 + 8640184.812866) * tut1 + 67310.54841;
   temp = std::fmod(temp * kRadPerDeg / 240.0, 2.0 * kPi);
   if (temp < 0.0) temp += 2.0 * kPi;
   return temp;
@@ -30,8 +30,7 @@ const char* to_string(StationError e) {
   return "?";
 }
 
-StationError make_station(const char* name, double lat, double lon, double alt_m, double mask,
-                          Station& out) {
+StationError make_station(const char* name, double lat, double lon, double alt_m, double mask, Station& out) {
   const std::size_t n = name != nullptr ? std::strlen(name) : 0;
   if (n == 0 || n > kStationNameMax) return StationError::kName;
   if (!(lat >= -90.0 && lat <= 90.0)) return StationError::kLatitude;
@@ -49,8 +48,7 @@ StationError make_station(const char* name, double lat, double lon, double alt_m
   const double sp = std::sin(phi), cp = std::cos(phi);
   const double nrad = kWgs84A_km / std::sqrt(1.0 - e2 * sp * sp);
   const double h = alt_m / 1000.0;
-  s.ecef_km = Vec3d{(nrad + h) * cp * std::cos(lam), (nrad + h) * cp * std::sin(lam),
-                    (nrad * (1.0 - e2) + h) * sp};
+  s.ecef_km = Vec3d{(nrad + h) * cp * std::cos(lam), (nrad + h) * cp * std::sin(lam), (nrad * (1.0 - e2) + h) * sp};
   s.up = Vec3d{cp * std::cos(lam), cp * std::sin(lam), sp};
   s.radius_km = std::sqrt(s.ecef_km.x * s.ecef_km.x + s.ecef_km.y * s.ecef_km.y + s.ecef_km.z * s.ecef_km.z);
   s.radial = Vec3d{s.ecef_km.x / s.radius_km, s.ecef_km.y / s.radius_km, s.ecef_km.z / s.radius_km};

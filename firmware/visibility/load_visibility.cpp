@@ -24,8 +24,7 @@ void load_visibility_section(bins::config::TableReader& root, VisibilityParams& 
   t.integer("max_propagations_per_service", p.max_propagations_per_service, 10, 100000);
   t.number("propagation_cost_ns", p.propagation_cost_ns, 10.0, 1e7);
   t.number("max_tle_age_h", p.max_tle_age_h, 1.0, 8760.0);
-  if (!t.failed() && p.refresh_lead_h >= p.horizon_h)
-    t.fail("refresh_lead_h", "must be smaller than horizon_h");
+  if (!t.failed() && p.refresh_lead_h >= p.horizon_h) t.fail("refresh_lead_h", "must be smaller than horizon_h");
   p.stations.clear();
   std::set<std::string> names;
   t.table_array("station", kMaxStations, [&](bins::config::TableReader& s, std::size_t) {

@@ -23,10 +23,17 @@ double brent_root(F&& f, double a, double b, double fa, double fb, double tol, b
   double c = b, fc = fb, d = b - a, e = d;
   for (int iter = 0; iter < 100; ++iter) {
     if ((fb > 0.0 && fc > 0.0) || (fb < 0.0 && fc < 0.0)) {
-      c = a; fc = fa; e = d = b - a;
+      c = a;
+      fc = fa;
+      e = d = b - a;
     }
     if (std::fabs(fc) < std::fabs(fb)) {
-      a = b; b = c; c = a; fa = fb; fb = fc; fc = fa;
+      a = b;
+      b = c;
+      c = a;
+      fa = fb;
+      fb = fc;
+      fc = fa;
     }
     const double tol1 = 2.0 * kEps * std::fabs(b) + 0.5 * tol;
     const double xm = 0.5 * (c - b);
@@ -60,7 +67,10 @@ double brent_root(F&& f, double a, double b, double fa, double fb, double tol, b
     a = b;
     fa = fb;
     b += std::fabs(d) > tol1 ? d : std::copysign(tol1, xm);
-    if (!f(b, fb)) { ok = false; return b; }
+    if (!f(b, fb)) {
+      ok = false;
+      return b;
+    }
   }
   return b;
 }
@@ -68,28 +78,37 @@ double brent_root(F&& f, double a, double b, double fa, double fb, double tol, b
 // Safeguarded Newton on a bracket, started from the cubic Hermite
 // interpolant of the bracket's values and slopes (no propagation).
 template <typename G>
-double newton_root(G&& g, double a, double b, double fa, double da, double fb, double db, double tol,
-                   bool& ok) {
+double newton_root(G&& g, double a, double b, double fa, double da, double fb, double db, double tol, bool& ok) {
   ok = true;
   double lo = a, hi = b;
-  if (fa > 0.0) { lo = b; hi = a; }  // f(lo) < 0 <= f(hi); lo may be > hi
+  if (fa > 0.0) {
+    lo = b;
+    hi = a;
+  }  // f(lo) < 0 <= f(hi); lo may be > hi
   const double h = b - a;
   auto herm = [&](double u) {
     const double u2 = u * u, u3 = u2 * u;
-    return (2 * u3 - 3 * u2 + 1) * fa + (u3 - 2 * u2 + u) * h * da + (-2 * u3 + 3 * u2) * fb +
-           (u3 - u2) * h * db;
+    return (2 * u3 - 3 * u2 + 1) * fa + (u3 - 2 * u2 + u) * h * da + (-2 * u3 + 3 * u2) * fb + (u3 - u2) * h * db;
   };
   double ul = 0.0, uh = 1.0;
-  if (fa > 0.0) { ul = 1.0; uh = 0.0; }
+  if (fa > 0.0) {
+    ul = 1.0;
+    uh = 0.0;
+  }
   for (int k = 0; k < 30; ++k) {
     const double um = 0.5 * (ul + uh);
-    if (herm(um) < 0.0) ul = um; else uh = um;
+    if (herm(um) < 0.0) ul = um;
+    else uh = um;
   }
   double x = a + 0.5 * (ul + uh) * h;
   for (int it = 0; it < 40; ++it) {
     double fx = 0, dx = 0;
-    if (!g(x, fx, dx)) { ok = false; return x; }
-    if (fx < 0.0) lo = x; else hi = x;
+    if (!g(x, fx, dx)) {
+      ok = false;
+      return x;
+    }
+    if (fx < 0.0) lo = x;
+    else hi = x;
     // Converged: tested before the bracket safeguard, because at unix-time
     // magnitudes (ulp 0.24 us) a step this small may round to x itself, which
     // the safeguard would take for a step out of the bracket and bisect.
@@ -153,19 +172,28 @@ struct Scheduler::Tracker {
 
   bool f(double t, double& v) {
     Sample x;
-    if (!s->eval(sat, st, t, x)) { failed = true; return false; }
+    if (!s->eval(sat, st, t, x)) {
+      failed = true;
+      return false;
+    }
     v = x.el - mask;
     return true;
   }
   bool el(double t, double& v) {
     Sample x;
-    if (!s->eval(sat, st, t, x)) { failed = true; return false; }
+    if (!s->eval(sat, st, t, x)) {
+      failed = true;
+      return false;
+    }
     v = x.el;
     return true;
   }
   bool fd(double t, double& v, double& d) {
     Sample x;
-    if (!s->eval(sat, st, t, x)) { failed = true; return false; }
+    if (!s->eval(sat, st, t, x)) {
+      failed = true;
+      return false;
+    }
     v = x.el - mask;
     d = x.eld;
     return true;
@@ -173,19 +201,24 @@ struct Scheduler::Tracker {
   double root(const Sample& a, const Sample& b) {
     ++s->counters_.root_refinements;
     bool ok = true;
-    return newton_root([this](double t, double& v, double& d) { return fd(t, v, d); }, a.t, b.t,
-                       a.el - mask, a.eld, b.el - mask, b.eld, 0.2 * kRootTolS, ok);
+    return newton_root([this](double t, double& v, double& d) { return fd(t, v, d); }, a.t, b.t, a.el - mask, a.eld,
+                       b.el - mask, b.eld, 0.2 * kRootTolS, ok);
   }
   // Maximum of el between samples a and b with eld(a) > 0 > eld(b).
   bool peak(const Sample& a, const Sample& b, double& tm, double& em) {
     ++s->counters_.max_refinements;
     bool ok = true;
-    tm = brent_root([this](double t, double& v) {
-      Sample x;
-      if (!s->eval(sat, st, t, x)) { failed = true; return false; }
-      v = x.eld;
-      return true;
-    }, a.t, b.t, a.eld, b.eld, kMaxTolS, ok);
+    tm = brent_root(
+        [this](double t, double& v) {
+          Sample x;
+          if (!s->eval(sat, st, t, x)) {
+            failed = true;
+            return false;
+          }
+          v = x.eld;
+          return true;
+        },
+        a.t, b.t, a.eld, b.eld, kMaxTolS, ok);
     if (!ok) return false;
     return el(tm, em);
   }
@@ -200,11 +233,19 @@ struct Scheduler::Tracker {
     // The maximum lies where eld changes sign next to the best sample.
     const Sample* lo = nullptr;
     const Sample* hi = nullptr;
-    if (best.eld > 0.0 && !best_is_last && best_next.eld < 0.0) { lo = &best; hi = &best_next; }
-    else if (best.eld < 0.0 && best_prev.t < best.t && best_prev.eld > 0.0) { lo = &best_prev; hi = &best; }
+    if (best.eld > 0.0 && !best_is_last && best_next.eld < 0.0) {
+      lo = &best;
+      hi = &best_next;
+    } else if (best.eld < 0.0 && best_prev.t < best.t && best_prev.eld > 0.0) {
+      lo = &best_prev;
+      hi = &best;
+    }
     if (lo != nullptr && hi->t - lo->t > 2.0 * kMaxTolS) {
       double t2 = 0, e2 = -10;
-      if (peak(*lo, *hi, t2, e2) && e2 > em) { tm = t2; em = e2; }
+      if (peak(*lo, *hi, t2, e2) && e2 > em) {
+        tm = t2;
+        em = e2;
+      }
     }
     w.max_el_time_s = tm;
     w.max_el_deg = em * kDegPerRad;
@@ -233,7 +274,10 @@ struct Scheduler::Tracker {
     }
     const double fx = x.el - mask;
     if (open) {
-      if (best_is_last) { best_next = x; best_is_last = false; }
+      if (best_is_last) {
+        best_next = x;
+        best_is_last = false;
+      }
       if (fx < 0.0) {
         const double los = root(p1, x);
         if (failed) return;
@@ -251,13 +295,21 @@ struct Scheduler::Tracker {
       // Sampled local maximum below the mask: a short window may hide between samples.
       const Sample* lo = nullptr;
       const Sample* hi = nullptr;
-      if (p1.eld > 0.0 && x.eld < 0.0) { lo = &p1; hi = &x; }
-      else if (p1.eld < 0.0 && p2.eld > 0.0) { lo = &p2; hi = &p1; }
+      if (p1.eld > 0.0 && x.eld < 0.0) {
+        lo = &p1;
+        hi = &x;
+      } else if (p1.eld < 0.0 && p2.eld > 0.0) {
+        lo = &p2;
+        hi = &p1;
+      }
       double tm = p1.t, em = p1.el;
       if (lo != nullptr && !peak(*lo, *hi, tm, em)) return;
       if (em >= mask) {
         Sample m;
-        if (!s->eval(sat, st, tm, m)) { failed = true; return; }
+        if (!s->eval(sat, st, tm, m)) {
+          failed = true;
+          return;
+        }
         const double aos = root(p2, m);
         const double los = root(m, x);
         if (failed) return;
@@ -426,7 +478,10 @@ ScheduleStatus Scheduler::plane_intervals(std::size_t fam, std::size_t st, doubl
   ref_off_[fam][st] = static_cast<std::uint32_t>(pool_n_);
   ref_cnt_[fam][st] = 0;
   auto push = [&](double x, double y) {
-    if (pool_n_ >= kMaxIntervalPool) { pool_overflow_ = true; return; }
+    if (pool_n_ >= kMaxIntervalPool) {
+      pool_overflow_ = true;
+      return;
+    }
     pool_[pool_n_++] = Span{x, y};
     ++ref_cnt_[fam][st];
   };
@@ -446,7 +501,8 @@ ScheduleStatus Scheduler::plane_intervals(std::size_t fam, std::size_t st, doubl
   auto edge = [&](double lo, double hi, bool rising) {  // bisection to 1 s
     for (int k = 0; k < 40 && hi - lo > 1.0; ++k) {
       const double m = 0.5 * (lo + hi);
-      if ((g(m) <= 0.0) == rising) hi = m; else lo = m;
+      if ((g(m) <= 0.0) == rising) hi = m;
+      else lo = m;
     }
     return rising ? lo : hi;  // widen outward
   };
@@ -462,7 +518,9 @@ ScheduleStatus Scheduler::plane_intervals(std::size_t fam, std::size_t st, doubl
     const bool inn = gn <= 0.0;
     if (inn && !in) open_t = edge(t, tn, true);
     if (!inn && in) push(open_t, edge(t, tn, false));
-    t = tn; gt = gn; in = inn;
+    t = tn;
+    gt = gn;
+    in = inn;
   }
   if (in) push(open_t, b);
   return pool_overflow_ ? ScheduleStatus::kCapacity : ScheduleStatus::kOk;
@@ -510,7 +568,10 @@ ScheduleStatus Scheduler::fast_pair(std::size_t i, std::size_t k, WindowList& ou
     const Span& p = pool_[ref_off_[fam][k] + q];
     const double a = std::max(start, p.a + shift), b = std::min(stop, p.b + shift);
     if (b < a) continue;
-    if (n > 0 && a <= iv[n - 1].b) { iv[n - 1].b = std::max(iv[n - 1].b, b); continue; }
+    if (n > 0 && a <= iv[n - 1].b) {
+      iv[n - 1].b = std::max(iv[n - 1].b, b);
+      continue;
+    }
     if (n >= 512) return ScheduleStatus::kCapacity;
     iv[n++] = Span{a, b};
   }
@@ -559,7 +620,10 @@ ScheduleStatus Scheduler::fast_pair(std::size_t i, std::size_t k, WindowList& ou
     for (;;) {
       tr.feed(s, t <= start);
       if (tr.failed) return ScheduleStatus::kSgp4Error;
-      if (t >= stop) { tr.finish(true); break; }
+      if (t >= stop) {
+        tr.finish(true);
+        break;
+      }
       if (t >= b && !tr.open) break;
       if (t >= b) ++counters_.margin_violations;  // window runs past the plane interval
       double dt = s.lam > lam_lim ? std::max((s.lam - lam_lim) / bd.omega_max, h) : h;
@@ -608,7 +672,10 @@ void format_iso8601_ms(double unix_s, char out[25]) {
   const long long ms = std::llround(unix_s * 1000.0);
   long long days = ms / 86400000LL;
   long long rem = ms % 86400000LL;
-  if (rem < 0) { rem += 86400000LL; --days; }
+  if (rem < 0) {
+    rem += 86400000LL;
+    --days;
+  }
   long z = static_cast<long>(days) + 719468;
   const long era = (z >= 0 ? z : z - 146096) / 146097;
   const long doe = z - era * 146097;
@@ -655,7 +722,12 @@ bool parse_iso8601(const char* s, double& unix_s) {
       ++p;
       double scale = 0.1;
       std::size_t k = 0;
-      while (p < n && s[p] >= '0' && s[p] <= '9' && k < 9) { sec += (s[p] - '0') * scale; scale *= 0.1; ++p; ++k; }
+      while (p < n && s[p] >= '0' && s[p] <= '9' && k < 9) {
+        sec += (s[p] - '0') * scale;
+        scale *= 0.1;
+        ++p;
+        ++k;
+      }
       if (k == 0) return false;
     }
   }
@@ -663,8 +735,8 @@ bool parse_iso8601(const char* s, double& unix_s) {
   if (p != n) return false;
   static const int mdays[12] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
   const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
-  if (y < 1957 || y > 2056 || mo < 1 || mo > 12 || d < 1 || d > mdays[mo - 1] ||
-      (mo == 2 && d == 29 && !leap) || h > 23 || mi > 59 || sec >= 60.0)
+  if (y < 1957 || y > 2056 || mo < 1 || mo > 12 || d < 1 || d > mdays[mo - 1] || (mo == 2 && d == 29 && !leap) ||
+      h > 23 || mi > 59 || sec >= 60.0)
     return false;
   unix_s = static_cast<double>(days_from_civil(y, static_cast<unsigned>(mo), static_cast<unsigned>(d))) * 86400.0 +
            h * 3600.0 + mi * 60.0 + sec;

@@ -41,8 +41,8 @@ void days2mdhms(int year, double days, int& mon, int& day, int& hr, int& minute,
 }
 
 void jday(int year, int mon, int day, int hr, int minute, double sec, double& jd, double& jd_frac) {
-  jd = 367.0 * year - std::floor((7 * (year + std::floor((mon + 9) / 12.0))) * 0.25) +
-       std::floor(275 * mon / 9.0) + day + 1721013.5;
+  jd = 367.0 * year - std::floor((7 * (year + std::floor((mon + 9) / 12.0))) * 0.25) + std::floor(275 * mon / 9.0) +
+       day + 1721013.5;
   jd_frac = (sec + minute * 60.0 + hr * 3600.0) / 86400.0;
   if (std::fabs(jd_frac) > 1.0) {
     const double dtt = std::floor(jd_frac);
@@ -67,8 +67,8 @@ const char* to_string(Sgp4Error e) {
 
 double Sgp4::gstime(double jdut1) {
   const double tut1 = (jdut1 - 2451545.0) / 36525.0;
-  double temp = -6.2e-6 * tut1 * tut1 * tut1 + 0.093104 * tut1 * tut1 +
-                (876600.0 * 3600 + 8640184.812866) * tut1 + 67310.54841;
+  double temp =
+      -6.2e-6 * tut1 * tut1 * tut1 + 0.093104 * tut1 * tut1 + (876600.0 * 3600 + 8640184.812866) * tut1 + 67310.54841;
   temp = std::fmod(temp * kDeg2Rad / 240.0, kTwoPi);
   if (temp < 0.0) temp += kTwoPi;
   return temp;
@@ -85,10 +85,9 @@ Sgp4Error Sgp4::init(const Tle& tle) {
   const double nddot = tle.nddot_rev_per_day3 / (xpdotp * 1440.0 * 1440);
   const double jd = jdsatepoch_;
   const double jdf = jdsatepoch_f_;
-  const Sgp4Error e = init_elements((jd + jdf) - 2433281.5, tle.bstar_per_er, ndot, nddot,
-                                    tle.eccentricity, tle.arg_perigee_deg * kDeg2Rad,
-                                    tle.inclination_deg * kDeg2Rad, tle.mean_anomaly_deg * kDeg2Rad,
-                                    no, tle.raan_deg * kDeg2Rad);
+  const Sgp4Error e = init_elements((jd + jdf) - 2433281.5, tle.bstar_per_er, ndot, nddot, tle.eccentricity,
+                                    tle.arg_perigee_deg * kDeg2Rad, tle.inclination_deg * kDeg2Rad,
+                                    tle.mean_anomaly_deg * kDeg2Rad, no, tle.raan_deg * kDeg2Rad);
   jdsatepoch_ = jd;
   jdsatepoch_f_ = jdf;
   epoch_unix_s_ = tle_epoch_unix_s(tle);
@@ -168,9 +167,8 @@ void Sgp4::dpper(double t, bool init, Dpper& d) const {
   }
 }
 
-Sgp4Error Sgp4::init_elements(double epoch, double xbstar, double xndot, double xnddot,
-                              double xecco, double xargpo, double xinclo, double xmo,
-                              double xno_kozai, double xnodeo) {
+Sgp4Error Sgp4::init_elements(double epoch, double xbstar, double xndot, double xnddot, double xecco, double xargpo,
+                              double xinclo, double xmo, double xno_kozai, double xnodeo) {
   *this = Sgp4{};
   (void)xndot;
   (void)xnddot;  // SGP4 does not use the mean-motion derivatives
@@ -246,8 +244,8 @@ Sgp4Error Sgp4::init_elements(double epoch, double xbstar, double xndot, double 
     const double temp1 = 1.5 * kJ2 * pinvsq * no_unkozai_;
     const double temp2 = 0.5 * temp1 * kJ2 * pinvsq;
     const double temp3 = -0.46875 * kJ4 * pinvsq * pinvsq * no_unkozai_;
-    mdot_ = no_unkozai_ + 0.5 * temp1 * rteosq * con41_ +
-            0.0625 * temp2 * rteosq * (13.0 - 78.0 * cosio2 + 137.0 * cosio4);
+    mdot_ =
+        no_unkozai_ + 0.5 * temp1 * rteosq * con41_ + 0.0625 * temp2 * rteosq * (13.0 - 78.0 * cosio2 + 137.0 * cosio4);
     argpdot_ = (-0.5 * temp1 * con42 + 0.0625 * temp2 * (7.0 - 114.0 * cosio2 + 395.0 * cosio4) +
                 temp3 * (3.0 - 36.0 * cosio2 + 49.0 * cosio4));
     const double xhdot1 = -temp1 * cosio;
@@ -258,10 +256,8 @@ Sgp4Error Sgp4::init_elements(double epoch, double xbstar, double xndot, double 
     if (ecco_ > 1.0e-4) xmcof_ = -kX2o3 * coef * bstar_ / eeta;
     nodecf_ = 3.5 * omeosq * xhdot1 * cc1_;
     t2cof_ = 1.5 * cc1_;
-    if (std::fabs(cosio + 1.0) > 1.5e-12)
-      xlcof_ = -0.25 * kJ3oJ2 * sinio * (3.0 + 5.0 * cosio) / (1.0 + cosio);
-    else
-      xlcof_ = -0.25 * kJ3oJ2 * sinio * (3.0 + 5.0 * cosio) / kTemp4;
+    if (std::fabs(cosio + 1.0) > 1.5e-12) xlcof_ = -0.25 * kJ3oJ2 * sinio * (3.0 + 5.0 * cosio) / (1.0 + cosio);
+    else xlcof_ = -0.25 * kJ3oJ2 * sinio * (3.0 + 5.0 * cosio) / kTemp4;
     aycof_ = -0.5 * kJ3oJ2 * sinio;
     const double delmotemp = 1.0 + eta_ * std::cos(mo_);
     delmo_ = delmotemp * delmotemp * delmotemp;
@@ -354,10 +350,29 @@ Sgp4Error Sgp4::init_elements(double epoch, double xbstar, double xndot, double 
         s6 = x2 * x3 + x1 * x4;
         s7 = x2 * x4 - x1 * x3;
         if (lsflg == 1) {
-          ss1 = s1; ss2 = s2; ss3 = s3; ss4 = s4; ss5 = s5; ss6 = s6; ss7 = s7;
-          sz1 = z1; sz2 = z2; sz3 = z3; sz11 = z11; sz12 = z12; sz13 = z13;
-          sz21 = z21; sz22 = z22; sz23 = z23; sz31 = z31; sz32 = z32; sz33 = z33;
-          zcosg = zcosgl; zsing = zsingl; zcosi = zcosil; zsini = zsinil;
+          ss1 = s1;
+          ss2 = s2;
+          ss3 = s3;
+          ss4 = s4;
+          ss5 = s5;
+          ss6 = s6;
+          ss7 = s7;
+          sz1 = z1;
+          sz2 = z2;
+          sz3 = z3;
+          sz11 = z11;
+          sz12 = z12;
+          sz13 = z13;
+          sz21 = z21;
+          sz22 = z22;
+          sz23 = z23;
+          sz31 = z31;
+          sz32 = z32;
+          sz33 = z33;
+          zcosg = zcosgl;
+          zsing = zsingl;
+          zcosi = zcosil;
+          zsini = zsinil;
           zcosh = zcoshl * cnodm + zsinhl * snodm;
           zsinh = snodm * zcoshl - cnodm * zsinhl;
           cc = c1l;
@@ -463,15 +478,13 @@ Sgp4Error Sgp4::init_elements(double epoch, double xbstar, double xndot, double 
           const double f322 = -1.875 * sinim * (1.0 + 2.0 * cosim - 3.0 * cosisq);
           const double f441 = 35.0 * sini2 * f220;
           const double f442 = 39.3750 * sini2 * sini2;
-          const double f522 = 9.84375 * sinim *
-                              (sini2 * (1.0 - 2.0 * cosim - 5.0 * cosisq) +
-                               0.33333333 * (-2.0 + 4.0 * cosim + 6.0 * cosisq));
+          const double f522 =
+              9.84375 * sinim *
+              (sini2 * (1.0 - 2.0 * cosim - 5.0 * cosisq) + 0.33333333 * (-2.0 + 4.0 * cosim + 6.0 * cosisq));
           const double f523 = sinim * (4.92187512 * sini2 * (-2.0 - 4.0 * cosim + 10.0 * cosisq) +
                                        6.56250012 * (1.0 + 2.0 * cosim - 3.0 * cosisq));
-          const double f542 = 29.53125 * sinim *
-                              (2.0 - 8.0 * cosim + cosisq * (-12.0 + 8.0 * cosim + 10.0 * cosisq));
-          const double f543 = 29.53125 * sinim *
-                              (-2.0 - 8.0 * cosim + cosisq * (12.0 + 8.0 * cosim - 10.0 * cosisq));
+          const double f542 = 29.53125 * sinim * (2.0 - 8.0 * cosim + cosisq * (-12.0 + 8.0 * cosim + 10.0 * cosisq));
+          const double f543 = 29.53125 * sinim * (-2.0 - 8.0 * cosim + cosisq * (12.0 + 8.0 * cosim - 10.0 * cosisq));
           const double xno2 = nm * nm;
           const double ainv2 = aonv * aonv;
           double temp1b = 3.0 * xno2 * ainv2;
@@ -657,10 +670,8 @@ Sgp4Error Sgp4::propagate(double t, Vec3d& r_out, Vec3d& v_out) const {
     sinip = std::sin(d.inclp);
     cosip = std::cos(d.inclp);
     aycof = -0.5 * kJ3oJ2 * sinip;
-    if (std::fabs(cosip + 1.0) > 1.5e-12)
-      xlcof = -0.25 * kJ3oJ2 * sinip * (3.0 + 5.0 * cosip) / (1.0 + cosip);
-    else
-      xlcof = -0.25 * kJ3oJ2 * sinip * (3.0 + 5.0 * cosip) / kTemp4;
+    if (std::fabs(cosip + 1.0) > 1.5e-12) xlcof = -0.25 * kJ3oJ2 * sinip * (3.0 + 5.0 * cosip) / (1.0 + cosip);
+    else xlcof = -0.25 * kJ3oJ2 * sinip * (3.0 + 5.0 * cosip) / kTemp4;
   }
   const double ep = d.ep, xincp = d.inclp, argpp = d.argpp, nodep = d.nodep, mp = d.mp;
   const double axnl = ep * std::cos(argpp);

@@ -41,12 +41,13 @@ struct Field {
 };
 
 // Columns are 1-based inclusive as in the TLE documentation.
-Field cols(const char* line, int a, int b) {
-  return Field{line + (a - 1), static_cast<std::size_t>(b - a + 1)};
-}
+Field cols(const char* line, int a, int b) { return Field{line + (a - 1), static_cast<std::size_t>(b - a + 1)}; }
 
 Field trim(Field f) {
-  while (f.n > 0 && f.p[0] == ' ') { ++f.p; --f.n; }
+  while (f.n > 0 && f.p[0] == ' ') {
+    ++f.p;
+    --f.n;
+  }
   while (f.n > 0 && f.p[f.n - 1] == ' ') --f.n;
   return f;
 }
@@ -67,7 +68,10 @@ bool parse_double(Field f, double& v) {
   char tmp[36];
   std::size_t m = 0;
   std::size_t j = 0;
-  if (k > 0 && buf[0] == '-') { tmp[m++] = '-'; j = 1; }
+  if (k > 0 && buf[0] == '-') {
+    tmp[m++] = '-';
+    j = 1;
+  }
   if (j < k && buf[j] == '.') tmp[m++] = '0';
   for (; j < k; ++j) tmp[m++] = buf[j];
   if (m == 0 || (m == 1 && tmp[0] == '-')) return false;
@@ -77,7 +81,10 @@ bool parse_double(Field f, double& v) {
 
 bool parse_uint(Field f, std::uint32_t& v, bool blank_is_zero) {
   f = trim(f);
-  if (f.n == 0) { v = 0; return blank_is_zero; }
+  if (f.n == 0) {
+    v = 0;
+    return blank_is_zero;
+  }
   std::uint32_t x = 0;
   for (std::size_t i = 0; i < f.n; ++i) {
     if (f.p[i] < '0' || f.p[i] > '9') return false;
@@ -137,15 +144,13 @@ struct Ctx {
   }
 };
 
-bool check_line(Ctx& cx, const char* l, std::size_t n, std::uint8_t which,
-                const TleParseOptions& opt) {
+bool check_line(Ctx& cx, const char* l, std::size_t n, std::uint8_t which, const TleParseOptions& opt) {
   for (std::size_t i = 0; i < n; ++i) {
     const unsigned char c = static_cast<unsigned char>(l[i]);
     if (c < 0x20 || c > 0x7e) return cx.fail(TleError::kBadChar, which, "line");
   }
   while (!opt.allow_trailing_text && n > 69 && l[n - 1] == ' ') --n;
-  if (n < 69 || (!opt.allow_trailing_text && n > 69))
-    return cx.fail(TleError::kLineLength, which, "line");
+  if (n < 69 || (!opt.allow_trailing_text && n > 69)) return cx.fail(TleError::kLineLength, which, "line");
   if (l[0] != static_cast<char>('0' + which) || l[1] != ' ')
     return cx.fail(TleError::kLineNumber, which, "line number");
   if (opt.verify_checksum) {
@@ -163,21 +168,32 @@ bool angle(Ctx& cx, Field f, double& v, double hi, const char* name) {
 
 }  // namespace
 
-TleParseError parse_tle_lines(const char* name, std::size_t name_len, const char* l1,
-                              std::size_t l1_len, const char* l2, std::size_t l2_len, Tle& out,
-                              const TleParseOptions& opt) {
+TleParseError parse_tle_lines(const char* name, std::size_t name_len, const char* l1, std::size_t l1_len,
+                              const char* l2, std::size_t l2_len, Tle& out, const TleParseOptions& opt) {
   Ctx cx;
   Tle t;
-  if (l1 == nullptr) { cx.fail(TleError::kMissingLine, 1, "line"); return cx.err; }
-  if (l2 == nullptr) { cx.fail(TleError::kMissingLine, 2, "line"); return cx.err; }
+  if (l1 == nullptr) {
+    cx.fail(TleError::kMissingLine, 1, "line");
+    return cx.err;
+  }
+  if (l2 == nullptr) {
+    cx.fail(TleError::kMissingLine, 2, "line");
+    return cx.err;
+  }
   if (name != nullptr) {
     Field nf = trim(Field{name, name_len});
     if (nf.n >= 2 && nf.p[0] == '0' && nf.p[1] == ' ') nf = trim(Field{nf.p + 2, nf.n - 2});
     for (std::size_t i = 0; i < nf.n; ++i) {
       const unsigned char c = static_cast<unsigned char>(nf.p[i]);
-      if (c < 0x20 || c > 0x7e) { cx.fail(TleError::kBadChar, 0, "name"); return cx.err; }
+      if (c < 0x20 || c > 0x7e) {
+        cx.fail(TleError::kBadChar, 0, "name");
+        return cx.err;
+      }
     }
-    if (nf.n > kTleNameMax) { cx.fail(TleError::kNameTooLong, 0, "name"); return cx.err; }
+    if (nf.n > kTleNameMax) {
+      cx.fail(TleError::kNameTooLong, 0, "name");
+      return cx.err;
+    }
     std::memcpy(t.name, nf.p, nf.n);
     t.name[nf.n] = '\0';
     t.has_name = nf.n > 0;
@@ -185,16 +201,21 @@ TleParseError parse_tle_lines(const char* name, std::size_t name_len, const char
   if (!check_line(cx, l1, l1_len, 1, opt) || !check_line(cx, l2, l2_len, 2, opt)) return cx.err;
 
   // ---- line 1
-  if (!parse_catalog(cols(l1, 3, 7), t.satnum)) { cx.fail(TleError::kFieldFormat, 1, "catalogue number"); return cx.err; }
+  if (!parse_catalog(cols(l1, 3, 7), t.satnum)) {
+    cx.fail(TleError::kFieldFormat, 1, "catalogue number");
+    return cx.err;
+  }
   std::memcpy(t.catalog, l1 + 2, 5);
   t.catalog[5] = '\0';
   t.classification = l1[7] == ' ' ? 'U' : l1[7];
   if (t.classification != 'U' && t.classification != 'C' && t.classification != 'S') {
-    cx.fail(TleError::kFieldRange, 1, "classification"); return cx.err;
+    cx.fail(TleError::kFieldRange, 1, "classification");
+    return cx.err;
   }
-  if (l1[8] != ' ' || l1[17] != ' ' || l1[32] != ' ' || l1[43] != ' ' || l1[52] != ' ' ||
-      l1[61] != ' ' || l1[63] != ' ') {
-    cx.fail(TleError::kFieldFormat, 1, "field separator"); return cx.err;
+  if (l1[8] != ' ' || l1[17] != ' ' || l1[32] != ' ' || l1[43] != ' ' || l1[52] != ' ' || l1[61] != ' ' ||
+      l1[63] != ' ') {
+    cx.fail(TleError::kFieldFormat, 1, "field separator");
+    return cx.err;
   }
   {
     Field d = trim(cols(l1, 10, 17));
@@ -203,53 +224,95 @@ TleParseError parse_tle_lines(const char* name, std::size_t name_len, const char
   }
   std::uint32_t yy = 0;
   if (cols(l1, 19, 20).p[0] == ' ' || !parse_uint(cols(l1, 19, 20), yy, false)) {
-    cx.fail(TleError::kFieldFormat, 1, "epoch year"); return cx.err;
+    cx.fail(TleError::kFieldFormat, 1, "epoch year");
+    return cx.err;
   }
   t.epoch_year = yy < 57 ? 2000 + static_cast<int>(yy) : 1900 + static_cast<int>(yy);
-  if (!parse_double(cols(l1, 21, 32), t.epoch_day)) { cx.fail(TleError::kFieldFormat, 1, "epoch day"); return cx.err; }
+  if (!parse_double(cols(l1, 21, 32), t.epoch_day)) {
+    cx.fail(TleError::kFieldFormat, 1, "epoch day");
+    return cx.err;
+  }
   {
     const bool leap = (t.epoch_year % 4 == 0);  // 1957..2056: century rule not needed
     if (!(t.epoch_day >= 1.0) || t.epoch_day >= (leap ? 367.0 : 366.0)) {
-      cx.fail(TleError::kFieldRange, 1, "epoch day"); return cx.err;
+      cx.fail(TleError::kFieldRange, 1, "epoch day");
+      return cx.err;
     }
   }
-  if (!parse_double(cols(l1, 34, 43), t.ndot_rev_per_day2)) { cx.fail(TleError::kFieldFormat, 1, "mean motion derivative"); return cx.err; }
-  if (std::fabs(t.ndot_rev_per_day2) >= 1.0) { cx.fail(TleError::kFieldRange, 1, "mean motion derivative"); return cx.err; }
-  if (!parse_exp(cols(l1, 45, 52), t.nddot_rev_per_day3)) { cx.fail(TleError::kFieldFormat, 1, "mean motion second derivative"); return cx.err; }
-  if (!parse_exp(cols(l1, 54, 61), t.bstar_per_er)) { cx.fail(TleError::kFieldFormat, 1, "bstar"); return cx.err; }
+  if (!parse_double(cols(l1, 34, 43), t.ndot_rev_per_day2)) {
+    cx.fail(TleError::kFieldFormat, 1, "mean motion derivative");
+    return cx.err;
+  }
+  if (std::fabs(t.ndot_rev_per_day2) >= 1.0) {
+    cx.fail(TleError::kFieldRange, 1, "mean motion derivative");
+    return cx.err;
+  }
+  if (!parse_exp(cols(l1, 45, 52), t.nddot_rev_per_day3)) {
+    cx.fail(TleError::kFieldFormat, 1, "mean motion second derivative");
+    return cx.err;
+  }
+  if (!parse_exp(cols(l1, 54, 61), t.bstar_per_er)) {
+    cx.fail(TleError::kFieldFormat, 1, "bstar");
+    return cx.err;
+  }
   {
     const char e = l1[62];
     if (e == ' ') t.ephemeris_type = 0;
     else if (e >= '0' && e <= '9') t.ephemeris_type = e - '0';
-    else { cx.fail(TleError::kFieldFormat, 1, "ephemeris type"); return cx.err; }
+    else {
+      cx.fail(TleError::kFieldFormat, 1, "ephemeris type");
+      return cx.err;
+    }
   }
-  if (!parse_uint(cols(l1, 65, 68), t.element_number, true)) { cx.fail(TleError::kFieldFormat, 1, "element set number"); return cx.err; }
+  if (!parse_uint(cols(l1, 65, 68), t.element_number, true)) {
+    cx.fail(TleError::kFieldFormat, 1, "element set number");
+    return cx.err;
+  }
 
   // ---- line 2
   if (l2[7] != ' ' || l2[16] != ' ' || l2[25] != ' ' || l2[33] != ' ' || l2[42] != ' ' || l2[51] != ' ') {
-    cx.fail(TleError::kFieldFormat, 2, "field separator"); return cx.err;
+    cx.fail(TleError::kFieldFormat, 2, "field separator");
+    return cx.err;
   }
   std::uint32_t sat2 = 0;
-  if (!parse_catalog(cols(l2, 3, 7), sat2)) { cx.fail(TleError::kFieldFormat, 2, "catalogue number"); return cx.err; }
-  if (sat2 != t.satnum) { cx.fail(TleError::kSatnumMismatch, 2, "catalogue number"); return cx.err; }
+  if (!parse_catalog(cols(l2, 3, 7), sat2)) {
+    cx.fail(TleError::kFieldFormat, 2, "catalogue number");
+    return cx.err;
+  }
+  if (sat2 != t.satnum) {
+    cx.fail(TleError::kSatnumMismatch, 2, "catalogue number");
+    return cx.err;
+  }
   if (!angle(cx, cols(l2, 9, 16), t.inclination_deg, 180.0, "inclination") ||
-      !angle(cx, cols(l2, 18, 25), t.raan_deg, 360.0, "right ascension of ascending node")) return cx.err;
+      !angle(cx, cols(l2, 18, 25), t.raan_deg, 360.0, "right ascension of ascending node"))
+    return cx.err;
   {
     Field e = cols(l2, 27, 33);
     std::uint32_t digits = 0;
     // Seven digits with an assumed leading decimal point; blanks read as zeros.
     char buf[7];
     for (int i = 0; i < 7; ++i) buf[i] = e.p[i] == ' ' ? '0' : e.p[i];
-    if (!parse_uint(Field{buf, 7}, digits, false)) { cx.fail(TleError::kFieldFormat, 2, "eccentricity"); return cx.err; }
+    if (!parse_uint(Field{buf, 7}, digits, false)) {
+      cx.fail(TleError::kFieldFormat, 2, "eccentricity");
+      return cx.err;
+    }
     t.eccentricity = static_cast<double>(digits) * 1e-7;
   }
   if (!angle(cx, cols(l2, 35, 42), t.arg_perigee_deg, 360.0, "argument of perigee") ||
-      !angle(cx, cols(l2, 44, 51), t.mean_anomaly_deg, 360.0, "mean anomaly")) return cx.err;
-  if (!parse_double(cols(l2, 53, 63), t.mean_motion_rev_per_day)) { cx.fail(TleError::kFieldFormat, 2, "mean motion"); return cx.err; }
-  if (!(t.mean_motion_rev_per_day > 0.0) || t.mean_motion_rev_per_day > 20.0) {
-    cx.fail(TleError::kFieldRange, 2, "mean motion"); return cx.err;
+      !angle(cx, cols(l2, 44, 51), t.mean_anomaly_deg, 360.0, "mean anomaly"))
+    return cx.err;
+  if (!parse_double(cols(l2, 53, 63), t.mean_motion_rev_per_day)) {
+    cx.fail(TleError::kFieldFormat, 2, "mean motion");
+    return cx.err;
   }
-  if (!parse_uint(cols(l2, 64, 68), t.rev_number, true)) { cx.fail(TleError::kFieldFormat, 2, "revolution number"); return cx.err; }
+  if (!(t.mean_motion_rev_per_day > 0.0) || t.mean_motion_rev_per_day > 20.0) {
+    cx.fail(TleError::kFieldRange, 2, "mean motion");
+    return cx.err;
+  }
+  if (!parse_uint(cols(l2, 64, 68), t.rev_number, true)) {
+    cx.fail(TleError::kFieldFormat, 2, "revolution number");
+    return cx.err;
+  }
 
   if (!t.has_name) {
     Field c = trim(Field{t.catalog, 5});
@@ -263,7 +326,11 @@ TleParseError parse_tle_lines(const char* name, std::size_t name_len, const char
 bool parse_next_tle(const char* data, std::size_t len, TleCursor& cur, Tle& out, TleParseError& err,
                     const TleParseOptions& opt) {
   err = TleParseError{};
-  struct Line { const char* p; std::size_t n; std::uint32_t no; };
+  struct Line {
+    const char* p;
+    std::size_t n;
+    std::uint32_t no;
+  };
   auto next_line = [&](Line& l) -> bool {
     while (cur.pos < len) {
       const std::size_t b = cur.pos;
@@ -280,9 +347,7 @@ bool parse_next_tle(const char* data, std::size_t len, TleCursor& cur, Tle& out,
     }
     return false;
   };
-  auto is_data = [](const Line& l, char which) {
-    return l.n >= 2 && l.p[0] == which && l.p[1] == ' ';
-  };
+  auto is_data = [](const Line& l, char which) { return l.n >= 2 && l.p[0] == which && l.p[1] == ' '; };
   Line a{};
   if (!next_line(a)) return false;
   Line name{nullptr, 0, 0};
@@ -311,9 +376,9 @@ bool parse_next_tle(const char* data, std::size_t len, TleCursor& cur, Tle& out,
 }
 
 namespace {
-TleParseError parse_buffer(const char* data, std::size_t len, Tle* out, std::size_t capacity,
-                           std::size_t& count, const TleParseOptions& opt, TleParseError* errors,
-                           std::size_t max_errors, std::size_t* n_errors) {
+TleParseError parse_buffer(const char* data, std::size_t len, Tle* out, std::size_t capacity, std::size_t& count,
+                           const TleParseOptions& opt, TleParseError* errors, std::size_t max_errors,
+                           std::size_t* n_errors) {
   count = 0;
   TleCursor cur;
   Tle t;
@@ -333,14 +398,13 @@ TleParseError parse_buffer(const char* data, std::size_t len, Tle* out, std::siz
 }
 }  // namespace
 
-TleParseError parse_tle_buffer(const char* data, std::size_t len, Tle* out, std::size_t capacity,
-                               std::size_t& count, const TleParseOptions& opt) {
+TleParseError parse_tle_buffer(const char* data, std::size_t len, Tle* out, std::size_t capacity, std::size_t& count,
+                               const TleParseOptions& opt) {
   return parse_buffer(data, len, out, capacity, count, opt, nullptr, 0, nullptr);
 }
 
-std::size_t parse_tle_buffer_skip_bad(const char* data, std::size_t len, Tle* out,
-                                      std::size_t capacity, std::size_t& count,
-                                      TleParseError* errors, std::size_t max_errors,
+std::size_t parse_tle_buffer_skip_bad(const char* data, std::size_t len, Tle* out, std::size_t capacity,
+                                      std::size_t& count, TleParseError* errors, std::size_t max_errors,
                                       const TleParseOptions& opt) {
   std::size_t n = 0;
   const TleParseError e = parse_buffer(data, len, out, capacity, count, opt, errors, max_errors, &n);
@@ -361,7 +425,10 @@ bool format_exp(double v, char* out8) {
   const double a = std::fabs(v);
   int e = static_cast<int>(std::floor(std::log10(a))) + 1;
   long m = std::lround(a / std::pow(10.0, e) * 1e5);
-  if (m >= 100000) { m /= 10; ++e; }
+  if (m >= 100000) {
+    m /= 10;
+    ++e;
+  }
   if (e < -9 || e > 9) return false;
   if (m < 0 || m > 99999) return false;
   char buf[32];
@@ -383,14 +450,13 @@ bool format_tle(const Tle& t, char line1[70], char line2[70]) {
   ndot10[0] = ndot[0] == '-' ? '-' : ' ';
   std::memcpy(ndot10 + 1, ndot + 2, 9);
   ndot10[10] = '\0';
-  const int n1 = std::snprintf(line1, 70, "1 %05uU %-8.8s %02d%012.8f %s %.8s %.8s 0 %4u",
-                               t.satnum, t.intl_designator, t.epoch_year % 100, t.epoch_day, ndot10,
-                               nddot, bstar, t.element_number % 10000);
+  const int n1 = std::snprintf(line1, 70, "1 %05uU %-8.8s %02d%012.8f %s %.8s %.8s 0 %4u", t.satnum, t.intl_designator,
+                               t.epoch_year % 100, t.epoch_day, ndot10, nddot, bstar, t.element_number % 10000);
   const long ecc = std::lround(t.eccentricity * 1e7);
   if (ecc < 0 || ecc > 9999999) return false;
-  const int n2 = std::snprintf(line2, 70, "2 %05u %8.4f %8.4f %07ld %8.4f %8.4f %11.8f%5u", t.satnum,
-                               t.inclination_deg, t.raan_deg, ecc, t.arg_perigee_deg,
-                               t.mean_anomaly_deg, t.mean_motion_rev_per_day, t.rev_number % 100000);
+  const int n2 = std::snprintf(line2, 70, "2 %05u %8.4f %8.4f %07ld %8.4f %8.4f %11.8f%5u", t.satnum, t.inclination_deg,
+                               t.raan_deg, ecc, t.arg_perigee_deg, t.mean_anomaly_deg, t.mean_motion_rev_per_day,
+                               t.rev_number % 100000);
   if (n1 != 68 || n2 != 68) return false;
   line1[68] = static_cast<char>('0' + tle_checksum(line1, 68));
   line2[68] = static_cast<char>('0' + tle_checksum(line2, 68));

@@ -31,7 +31,7 @@ class Debouncer {
     (void)update(t);
     ++edges_;
     const bool a = asserted_of(raw_level);
-    if (a == candidate_) return;  // repeated event of the same level
+    if (a == candidate_) return;            // repeated event of the same level
     if (candidate_ != stable_) ++bounces_;  // pending change undone before acceptance
     candidate_ = a;
     since_ = t;

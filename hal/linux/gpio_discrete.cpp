@@ -50,14 +50,18 @@ bool GpiodDiscrete::open(const GpioParams& p, hal::Clock& clock, std::string& er
   for (std::uint32_t i = 0; i < p.num_outputs; ++i) {
     const GpioOutputLine& o = p.outputs[i];
     errno = 0;
-    if (o.offset >= nlines) { errno = ERANGE; return line_error(o.offset, "no such line"); }
+    if (o.offset >= nlines) {
+      errno = ERANGE;
+      return line_error(o.offset, "no such line");
+    }
     gpiod_line* l = gpiod_chip_get_line(chip_, o.offset);
     if (l == nullptr) return line_error(o.offset, "cannot get line");
     if (gpiod_line_is_used(l)) {  // name the line the bulk request would fail on
       errno = EBUSY;
       const char* holder = gpiod_line_consumer(l);
-      return line_error(o.offset, (std::string("request as output failed (held by '") +
-                                   (holder != nullptr ? holder : "?") + "')").c_str());
+      return line_error(
+          o.offset,
+          (std::string("request as output failed (held by '") + (holder != nullptr ? holder : "?") + "')").c_str());
     }
     gpiod_line_bulk_add(&bulk, l);
     initial[i] = o.active_low ? 1 : 0;
@@ -67,14 +71,17 @@ bool GpiodDiscrete::open(const GpioParams& p, hal::Clock& clock, std::string& er
     std::string offs;
     for (std::uint32_t i = 0; i < p.num_outputs; ++i) offs += (i ? "," : "") + std::to_string(p.outputs[i].offset);
     c_.last_errno = errno;
-    error = "gpio: chip '" + p.chip + "' offsets " + offs + ": request as outputs failed: " +
-            (errno != 0 ? std::strerror(errno) : "failed");
+    error = "gpio: chip '" + p.chip + "' offsets " + offs +
+            ": request as outputs failed: " + (errno != 0 ? std::strerror(errno) : "failed");
     close();
     return false;
   }
   if (p.liftoff_enabled) {
     errno = 0;
-    if (p.liftoff_offset >= nlines) { errno = ERANGE; return line_error(p.liftoff_offset, "no such line"); }
+    if (p.liftoff_offset >= nlines) {
+      errno = ERANGE;
+      return line_error(p.liftoff_offset, "no such line");
+    }
     in_line_ = gpiod_chip_get_line(chip_, p.liftoff_offset);
     if (in_line_ == nullptr) return line_error(p.liftoff_offset, "cannot get line");
     if (gpiod_line_request_both_edges_events(in_line_, kConsumer) != 0)

@@ -1,11 +1,11 @@
 #include "sd_notify.hpp"
 
+#include <unistd.h>
 #include <cerrno>
 #include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <unistd.h>
 
 namespace bins::hal::linux_backend {
 
@@ -24,8 +24,7 @@ Status SdNotifier::init(bool unset_env) {
     errno = 0;
     const unsigned long long us = std::strtoull(wd_usec, &end, 10);
     // WATCHDOG_PID, when set, names the process meant to feed the watchdog.
-    const bool for_us = wd_pid == nullptr ||
-        std::strtol(wd_pid, nullptr, 10) == static_cast<long>(::getpid());
+    const bool for_us = wd_pid == nullptr || std::strtol(wd_pid, nullptr, 10) == static_cast<long>(::getpid());
     if (errno != 0 || end == wd_usec || *end != '\0' || us == 0 || us > 3600ULL * 1000000ULL) {
       st = Status::kInvalid;
     } else if (for_us) {

@@ -16,9 +16,9 @@
 //   loop that stops ticking stops feeding the watchdog and systemd restarts it.
 //   Times are on the HAL Clock's monotonic base, ns.
 // - Not thread-safe; one instance per process (the loop owns it).
-#include <cstdint>
 #include <sys/socket.h>
 #include <sys/un.h>
+#include <cstdint>
 
 #include "bins/hal/status.hpp"
 
@@ -27,8 +27,8 @@ namespace bins::hal::linux_backend {
 struct SdNotifyCounters {
   std::uint64_t sent = 0;
   std::uint64_t watchdog_kicks = 0;
-  std::uint64_t tx_full = 0;   // EAGAIN/ENOBUFS: datagram dropped
-  std::uint64_t errors = 0;    // other sendto failures
+  std::uint64_t tx_full = 0;  // EAGAIN/ENOBUFS: datagram dropped
+  std::uint64_t errors = 0;   // other sendto failures
   int last_errno = 0;
 };
 

@@ -198,9 +198,7 @@ hal::Status SocketCanIface::on_errno(int e, bool rx) {
       close_socket();
       next_retry_ns_ = clock_.now() + cfg_.retry_interval_ns;
       return hal::Status::kNoDevice;
-    default:
-      ++c_.io_errors;
-      return hal::Status::kError;
+    default: ++c_.io_errors; return hal::Status::kError;
   }
 }
 
@@ -262,7 +260,9 @@ SocketCanIface::ReadResult SocketCanIface::read_one(can_frame& cf, std::int64_t&
 bool SocketCanIface::classify(const can_frame& cf, hal::CanFrame& out) {
   const bool is_err = (cf.can_id & CAN_ERR_FLAG) != 0;
   const bool is_eff = !is_err && (cf.can_id & CAN_EFF_FLAG) != 0;
-  const std::uint32_t id = is_err ? (cf.can_id & CAN_ERR_MASK) : is_eff ? (cf.can_id & CAN_EFF_MASK) : (cf.can_id & CAN_SFF_MASK);
+  const std::uint32_t id = is_err   ? (cf.can_id & CAN_ERR_MASK)
+                           : is_eff ? (cf.can_id & CAN_EFF_MASK)
+                                    : (cf.can_id & CAN_SFF_MASK);
   if (!is_err && (cf.can_id & CAN_RTR_FLAG) == 0 && !kernel_filter_ && (is_eff || !accepts(id))) {
     ++c_.rx_filtered;
     return false;

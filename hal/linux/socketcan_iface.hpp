@@ -42,14 +42,14 @@ enum class TimestampSource : std::uint8_t { kNanoseconds = 0, kMicroseconds = 1,
 
 struct SocketCanConfig {
   static constexpr std::size_t kMaxIds = 16;
-  const char* interface = "vcan0";          // copied at construction (<= 15 chars)
-  std::array<std::uint32_t, kMaxIds> rx_ids{};  // 11-bit ids to receive
-  std::size_t num_rx_ids = 0;                // 0: receive every id
-  bool receive_enabled = true;               // false: transmit-only (empty kernel filter)
-  bool error_frames = true;                  // subscribe to error frames
+  const char* interface = "vcan0";               // copied at construction (<= 15 chars)
+  std::array<std::uint32_t, kMaxIds> rx_ids{};   // 11-bit ids to receive
+  std::size_t num_rx_ids = 0;                    // 0: receive every id
+  bool receive_enabled = true;                   // false: transmit-only (empty kernel filter)
+  bool error_frames = true;                      // subscribe to error frames
   std::int64_t retry_interval_ns = 200'000'000;  // reopen / up-check period
-  int rcvbuf_bytes = 0;                      // >0: SO_RCVBUF
-  int sndbuf_bytes = 0;                      // >0: SO_SNDBUF (bounds the tx queue)
+  int rcvbuf_bytes = 0;                          // >0: SO_RCVBUF
+  int sndbuf_bytes = 0;                          // >0: SO_SNDBUF (bounds the tx queue)
   // Test/diagnostic knobs: behave as if the kernel refused the option.
   bool force_user_filter = false;
   TimestampSource best_timestamp = TimestampSource::kNanoseconds;

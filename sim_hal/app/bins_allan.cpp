@@ -81,7 +81,8 @@ std::string keys(const Summary& s, double period_s, double lsb, const Vec3& mean
 
 std::string table(const allan::AxisResult* r) {
   std::ostringstream o;
-  o << "axis  N [deg/sqrt(s)]          B [deg/s]                K [deg/s/sqrt(s)]        floor tau [s]  min ADEV [deg/s]\n";
+  o << "axis  N [deg/sqrt(s)]          B [deg/s]                K [deg/s/sqrt(s)]        floor tau [s]  min ADEV "
+       "[deg/s]\n";
   auto cell = [](const allan::Figure& f) {
     char b[64];
     std::snprintf(b, sizeof b, "%-10.4g +- %-10.2g ", f.value, f.sigma);
@@ -121,15 +122,19 @@ std::string plot_script(const fs::path& dir, const std::string& title, const all
     << "set title \"" << title << "\"\n";
   double lo = INFINITY, hi = 0.0;
   for (int a = 0; a < 3; ++a) {
-    for (double v : r[a].curve.avar) { lo = std::min(lo, std::sqrt(v)); hi = std::max(hi, std::sqrt(v)); }
+    for (double v : r[a].curve.avar) {
+      lo = std::min(lo, std::sqrt(v));
+      hi = std::max(hi, std::sqrt(v));
+    }
   }
   if (hi > 0.0) g << "set yrange [" << 0.3 * lo << ":" << 2.0 * hi << "]\n";
   const char* col[3] = {"#1f77b4", "#2ca02c", "#d62728"};
   g << "plot ";
   for (int a = 0; a < 3; ++a) {
     g << (a ? ", " : "") << "'" << csv << "' every ::1 using 1:" << 2 + a << ":($" << 2 + a << "*(1-$5)):($" << 2 + a
-      << "*(1+$5)) with yerrorbars pt 7 ps 0.5 lc rgb '" << col[a] << "' title '" << "xyz"[a] << "', '' every ::1 using 1:"
-      << 6 + a << " with lines lw 1.5 lc rgb '" << col[a] << "' title 'fit " << "xyz"[a] << "'";
+      << "*(1+$5)) with yerrorbars pt 7 ps 0.5 lc rgb '" << col[a] << "' title '"
+      << "xyz"[a] << "', '' every ::1 using 1:" << 6 + a << " with lines lw 1.5 lc rgb '" << col[a] << "' title 'fit "
+      << "xyz"[a] << "'";
   }
   // Asymptotes of the x fit: N / sqrt(tau), B, K sqrt(tau / 3).
   const double n = r[0].n.value, b = r[0].b.value, k = r[0].k.value;
@@ -147,9 +152,11 @@ int main(int argc, char** argv) {
   bool no_plot = false;
   allan::Options opt;
   app.add_option("input", input, "static log: CSV (t_s,gx_dps,gy_dps,gz_dps) or candump -l log")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--format", format, "input format")->check(CLI::IsMember({"auto", "csv", "candump"}));
-  app.add_option("--config", config_path, "firmware TOML config ([can] ids of a candump log)")->check(CLI::ExistingFile);
+  app.add_option("--config", config_path, "firmware TOML config ([can] ids of a candump log)")
+      ->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output directory (allan.csv, allan.toml, allan.gp, allan.png)");
   app.add_option("--bootstrap", opt.bootstrap, "bootstrap replicas for the uncertainty (0: none)")
       ->check(CLI::Range(0, 1000));
@@ -161,13 +168,19 @@ int main(int argc, char** argv) {
   Params params;
   if (!config_path.empty()) {
     const ConfigResult r = load_config_file(config_path, params);
-    if (!r.ok) { std::cerr << "bins-allan: " << r.error << "\n"; return 2; }
+    if (!r.ok) {
+      std::cerr << "bins-allan: " << r.error << "\n";
+      return 2;
+    }
   }
   std::ifstream in(input, std::ios::binary);
   std::ostringstream ss;
   ss << in.rdbuf();
   const ReplayInput rin = read_replay_input(ss.str(), format, params);
-  if (!rin.ok) { std::cerr << "bins-allan: " << input << ": " << rin.error << "\n"; return 2; }
+  if (!rin.ok) {
+    std::cerr << "bins-allan: " << input << ": " << rin.error << "\n";
+    return 2;
+  }
   // A candump log's times are bus receive times, jittered by the receiver's
   // scheduling; the sensor samples on its own clock: use its sequence count.
   const std::vector<double> t = allan::sample_times(rin.samples, rin.candump);
@@ -181,7 +194,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::printf("bins-allan: %s: %zu samples, period %.6g s, %.1f s, %zu gap(s)%s\n", input.c_str(), t.size(),
-              smp.period_s, t.back(), smp.gaps, smp.lsb > 0.0 ? (", output grid " + fmt("%.6g", smp.lsb) + " deg/s").c_str() : "");
+              smp.period_s, t.back(), smp.gaps,
+              smp.lsb > 0.0 ? (", output grid " + fmt("%.6g", smp.lsb) + " deg/s").c_str() : "");
   allan::AxisResult r[3];
   Summary s;
   Vec3 mean = Vec3::Zero();
@@ -206,13 +220,17 @@ int main(int argc, char** argv) {
     const std::string title = "Allan deviation: " + fs::path(input).filename().string() + " (N " +
                               fmt("%.3g", r[0].n.value) + ", B " + fmt("%.3g", r[0].b.value) + ", K " +
                               fmt("%.3g", r[0].k.value) + " on x)";
-    if (!write_file(dir / "allan.gp", plot_script(dir, title, r))) { std::cerr << "bins-allan: cannot write allan.gp\n"; return 1; }
+    if (!write_file(dir / "allan.gp", plot_script(dir, title, r))) {
+      std::cerr << "bins-allan: cannot write allan.gp\n";
+      return 1;
+    }
     const std::string cmd = "gnuplot '" + (dir / "allan.gp").string() + "' 2>'" + (dir / "gnuplot.log").string() + "'";
     if (std::system(cmd.c_str()) != 0) {
       std::cerr << "bins-allan: gnuplot failed (see " << (dir / "gnuplot.log").string() << "); is gnuplot installed?\n";
       return 1;
     }
   }
-  std::cout << "report: " << (dir / "allan.toml").string() << (no_plot ? "" : ", " + (dir / "allan.png").string()) << "\n";
+  std::cout << "report: " << (dir / "allan.toml").string() << (no_plot ? "" : ", " + (dir / "allan.png").string())
+            << "\n";
   return 0;
 }

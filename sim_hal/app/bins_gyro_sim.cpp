@@ -19,8 +19,8 @@
 //   one-shot prints "bins-gyro-sim: inject KIND sample=N seq=S unix_s=T" on
 //   stderr when it takes effect (T = CLOCK_REALTIME, the clock candump uses).
 #include <CLI/CLI.hpp>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -95,7 +95,8 @@ std::string parse_faults(const std::string& spec, Faults& f) {
     if (at != std::string::npos && item.find(':') == std::string::npos) {
       const std::string k = item.substr(0, at), v = item.substr(at + 1);
       int kind = -1;
-      for (int i = 0; i < 8; ++i) if (k == kKindNames[i]) kind = i;
+      for (int i = 0; i < 8; ++i)
+        if (k == kKindNames[i]) kind = i;
       if (kind < 0) return "fault '" + item + "': unknown one-shot kind (crc dlc gap dup ooo nan sat silence)";
       OneShot o{static_cast<Kind>(kind), 0, 1};
       char* e = nullptr;
@@ -116,8 +117,14 @@ std::string parse_faults(const std::string& spec, Faults& f) {
     const auto colon = item.find(':');
     if (colon == std::string::npos) return "fault '" + item + "': expected KIND:VALUE or KIND@N";
     const std::string k = item.substr(0, colon), v = item.substr(colon + 1);
-    double* prob = k == "crc" ? &f.crc : k == "dlc" ? &f.dlc : k == "gap" ? &f.gap
-                 : k == "dup" ? &f.dup : k == "ooo" ? &f.ooo : k == "nan" ? &f.nan : k == "sat" ? &f.sat : nullptr;
+    double* prob = k == "crc"   ? &f.crc
+                   : k == "dlc" ? &f.dlc
+                   : k == "gap" ? &f.gap
+                   : k == "dup" ? &f.dup
+                   : k == "ooo" ? &f.ooo
+                   : k == "nan" ? &f.nan
+                   : k == "sat" ? &f.sat
+                                : nullptr;
     if (prob != nullptr) {
       char* e = nullptr;
       *prob = std::strtod(v.c_str(), &e);
@@ -125,7 +132,8 @@ std::string parse_faults(const std::string& spec, Faults& f) {
     } else if (k == "silence") {
       if (!parse_window(v, f.silence_t, f.silence_len, nullptr)) return "fault '" + item + "': expected silence:T+L";
     } else if (k == "flood") {
-      if (!parse_window(v, f.flood_t, f.flood_len, &f.flood_fps)) return "fault '" + item + "': expected flood:T+L[@FPS]";
+      if (!parse_window(v, f.flood_t, f.flood_len, &f.flood_fps))
+        return "fault '" + item + "': expected flood:T+L[@FPS]";
     } else {
       return "fault '" + item + "': unknown kind (crc dlc gap dup ooo nan sat silence flood)";
     }
@@ -157,7 +165,10 @@ int main(int argc, char** argv) {
                  "truth CSV, one row per sample sent: unix_time_s,flight_time_s,wx_dps,wy_dps,wz_dps (truth),"
                  "t_s (power-on time),mx_dps,my_dps,mz_dps (sensor model output, before faults and CAN "
                  "encoding),nx_dps,ny_dps,nz_dps ([program] rate)");
-  app.add_option("--faults", faults_spec, "faults, e.g. crc:0.01,dlc:0.01,gap:0.01,dup:0.01,ooo:0.01,nan:0.01,sat:0.01,silence:20+1,flood:30+5@8000; one-shots at sample N: crc@N,ooo@N,silence@N+L (see the header)");
+  app.add_option(
+      "--faults", faults_spec,
+      "faults, e.g. crc:0.01,dlc:0.01,gap:0.01,dup:0.01,ooo:0.01,nan:0.01,sat:0.01,silence:20+1,flood:30+5@8000; "
+      "one-shots at sample N: crc@N,ooo@N,silence@N+L (see the header)");
   app.add_option("--config", config_path, "TOML config ([sim], [program], [can] ids)")->check(CLI::ExistingFile);
   app.add_flag("--no-liftoff-command", no_liftoff_command, "do not send the lift-off command frame");
   CLI11_PARSE(app, argc, argv);
@@ -174,7 +185,10 @@ int main(int argc, char** argv) {
     if (dynamics == kDynamicsModelNames[i]) params.sim.dynamics.model = static_cast<DynamicsModel>(i);
   }
   if (!std::isnan(pad_s)) {
-    if (!(pad_s >= 0 && pad_s <= 86400)) { std::cerr << "bins-gyro-sim: --pad-s must be in [0, 86400]\n"; return 2; }
+    if (!(pad_s >= 0 && pad_s <= 86400)) {
+      std::cerr << "bins-gyro-sim: --pad-s must be in [0, 86400]\n";
+      return 2;
+    }
     params.sim.pad_s = pad_s;
   }
   Faults faults;
@@ -183,15 +197,22 @@ int main(int argc, char** argv) {
     return 2;
   }
   const double total_s = !std::isnan(duration_s) ? duration_s : params.sim.pad_s + params.program.end_s;
-  if (!(total_s > 0)) { std::cerr << "bins-gyro-sim: --duration-s must be > 0\n"; return 2; }
+  if (!(total_s > 0)) {
+    std::cerr << "bins-gyro-sim: --duration-s must be > 0\n";
+    return 2;
+  }
   const double period_s = params.executive.period_s;
   const auto period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
 
   std::FILE* truth = nullptr;
   if (!truth_out.empty()) {
     truth = std::fopen(truth_out.c_str(), "w");
-    if (truth == nullptr) { std::perror(("bins-gyro-sim: " + truth_out).c_str()); return 2; }
-    std::fprintf(truth, "unix_time_s,flight_time_s,wx_dps,wy_dps,wz_dps,t_s,mx_dps,my_dps,mz_dps,nx_dps,ny_dps,nz_dps\n");
+    if (truth == nullptr) {
+      std::perror(("bins-gyro-sim: " + truth_out).c_str());
+      return 2;
+    }
+    std::fprintf(truth,
+                 "unix_time_s,flight_time_s,wx_dps,wy_dps,wz_dps,t_s,mx_dps,my_dps,mz_dps,nx_dps,ny_dps,nz_dps\n");
   }
 
   hal_linux::PosixClock clock;
@@ -224,8 +245,7 @@ int main(int argc, char** argv) {
     sockaddr_can addr{};
     addr.can_family = AF_CAN;
     if (flood_fd < 0 || ::ioctl(flood_fd, SIOCGIFINDEX, &ifr) < 0 ||
-        (addr.can_ifindex = ifr.ifr_ifindex,
-         ::bind(flood_fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) < 0)) {
+        (addr.can_ifindex = ifr.ifr_ifindex, ::bind(flood_fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) < 0)) {
       std::perror("bins-gyro-sim: flood socket");
       return 1;
     }
@@ -267,7 +287,7 @@ int main(int argc, char** argv) {
   for (std::uint64_t k = 1; k <= n && g_stop == 0; ++k) {
     const hal::MonoNs deadline = t0 + static_cast<std::int64_t>(k - 1) * period_ns;
     clock.sleep_until(deadline);
-    const double t_s = static_cast<double>(k) * period_s;  // power-on time of this sample
+    const double t_s = static_cast<double>(k) * period_s;        // power-on time of this sample
     const double rel_s = static_cast<double>(k - 1) * period_s;  // since the first sample
     const sim::GyroTruthSample ts = model.sample(t_s);
     if (!liftoff_sent && ts.flight_time_s >= 0.0) {
@@ -299,8 +319,8 @@ int main(int argc, char** argv) {
       }
     };
     const bool silent_shot = active(Kind::kSilence);
-    const bool silent = silent_shot ||
-        (faults.silence_t >= 0 && rel_s >= faults.silence_t && rel_s < faults.silence_t + faults.silence_len);
+    const bool silent = silent_shot || (faults.silence_t >= 0 && rel_s >= faults.silence_t &&
+                                        rel_s < faults.silence_t + faults.silence_len);
     if (silent) {
       ++st.silent;
       if (silent_shot) note(Kind::kSilence);
@@ -308,13 +328,29 @@ int main(int argc, char** argv) {
       ++st.gap;  // lost sample: the sequence number is used up, nothing sent
       note(Kind::kGap);
     } else {
-      if (active(Kind::kNan) || (faults.nan > 0 && u01(frng) < faults.nan)) { g.rate_dps[0] = NAN; ++st.nan; note(Kind::kNan); }
-      if (active(Kind::kSat) || (faults.sat > 0 && u01(frng) < faults.sat)) { g.rate_dps = {1e6, 1e6, 1e6}; ++st.sat; note(Kind::kSat); }
+      if (active(Kind::kNan) || (faults.nan > 0 && u01(frng) < faults.nan)) {
+        g.rate_dps[0] = NAN;
+        ++st.nan;
+        note(Kind::kNan);
+      }
+      if (active(Kind::kSat) || (faults.sat > 0 && u01(frng) < faults.sat)) {
+        g.rate_dps = {1e6, 1e6, 1e6};
+        ++st.sat;
+        note(Kind::kSat);
+      }
       hal::CanFrame f;
       f.id = params.can.gyro_id;
       f.dlc = static_cast<std::uint8_t>(protocol::encode_gyro(g, f.data.data(), 8));
-      if (active(Kind::kCrc) || (faults.crc > 0 && u01(frng) < faults.crc)) { f.data[7] ^= 0x5A; ++st.crc; note(Kind::kCrc); }
-      if (active(Kind::kDlc) || (faults.dlc > 0 && u01(frng) < faults.dlc)) { f.dlc = 7; ++st.dlc; note(Kind::kDlc); }
+      if (active(Kind::kCrc) || (faults.crc > 0 && u01(frng) < faults.crc)) {
+        f.data[7] ^= 0x5A;
+        ++st.crc;
+        note(Kind::kCrc);
+      }
+      if (active(Kind::kDlc) || (faults.dlc > 0 && u01(frng) < faults.dlc)) {
+        f.dlc = 7;
+        ++st.dlc;
+        note(Kind::kDlc);
+      }
       const bool dup = active(Kind::kDup) || (faults.dup > 0 && u01(frng) < faults.dup);
       const bool hold = !have_held && (active(Kind::kOoo) || (faults.ooo > 0 && u01(frng) < faults.ooo));
       if (hold) {
@@ -324,7 +360,10 @@ int main(int argc, char** argv) {
         note(Kind::kOoo);
       } else {
         if (send(f)) ++st.sent;
-        if (dup && send(f)) { ++st.dup; note(Kind::kDup); }
+        if (dup && send(f)) {
+          ++st.dup;
+          note(Kind::kDup);
+        }
         if (have_held && !hold) {
           if (send(held)) ++st.sent;
           have_held = false;
@@ -332,9 +371,9 @@ int main(int argc, char** argv) {
       }
       if (truth != nullptr) {
         std::fprintf(truth, "%.6f,%.6f,%.9g,%.9g,%.9g,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
-                     static_cast<double>(clock.utc_now()) / 1e9, ts.flight_time_s, ts.truth_dps[0],
-                     ts.truth_dps[1], ts.truth_dps[2], ts.t_s, ts.measured_dps[0], ts.measured_dps[1],
-                     ts.measured_dps[2], ts.nominal_dps[0], ts.nominal_dps[1], ts.nominal_dps[2]);
+                     static_cast<double>(clock.utc_now()) / 1e9, ts.flight_time_s, ts.truth_dps[0], ts.truth_dps[1],
+                     ts.truth_dps[2], ts.t_s, ts.measured_dps[0], ts.measured_dps[1], ts.measured_dps[2],
+                     ts.nominal_dps[0], ts.nominal_dps[1], ts.nominal_dps[2]);
       }
     }
     if (faults.flood_t >= 0 && rel_s >= faults.flood_t && rel_s < faults.flood_t + faults.flood_len) {
@@ -344,8 +383,8 @@ int main(int argc, char** argv) {
         clock.sleep_until(deadline + sl * (period_ns / slots) + period_ns / (2 * slots));
         std::size_t done = 0;
         while (done < flood_msgs.size()) {
-          const int r = ::sendmmsg(flood_fd, flood_msgs.data() + done,
-                                   static_cast<unsigned>(flood_msgs.size() - done), MSG_DONTWAIT);
+          const int r = ::sendmmsg(flood_fd, flood_msgs.data() + done, static_cast<unsigned>(flood_msgs.size() - done),
+                                   MSG_DONTWAIT);
           if (r <= 0) {
             st.tx_full += flood_msgs.size() - done;  // queue full: the rest of this batch is dropped
             break;

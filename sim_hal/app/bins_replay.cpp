@@ -82,7 +82,8 @@ std::string candump_text(const std::vector<protocol::CandumpRecord>& frames) {
   for (const protocol::CandumpRecord& r : frames) {
     int n = std::snprintf(b, sizeof b, "(%lld.%06lld) %s %03X#", static_cast<long long>(r.t_ns / 1'000'000'000),
                           static_cast<long long>(r.t_ns % 1'000'000'000 / 1000), r.iface.data(), r.frame.id);
-    for (std::uint8_t i = 0; i < r.frame.dlc; ++i) n += std::snprintf(b + n, sizeof b - static_cast<std::size_t>(n), "%02X", r.frame.data[i]);
+    for (std::uint8_t i = 0; i < r.frame.dlc; ++i)
+      n += std::snprintf(b + n, sizeof b - static_cast<std::size_t>(n), "%02X", r.frame.data[i]);
     s.append(b, static_cast<std::size_t>(n));
     s += '\n';
   }
@@ -103,7 +104,8 @@ int replay_exact(const std::vector<protocol::CandumpRecord>& recs, const Params&
   std::fprintf(stderr, "bins-replay: exact replay of %llu ticks (%zu frames read by bins-fw), filter %s: %s\n",
                static_cast<unsigned long long>(r.live_ticks), r.rx_frames, to_string(params.filter.kind),
                sim::summary_line(r).c_str());
-  for (std::uint64_t t : r.mismatch_ticks) std::fprintf(stderr, "bins-replay: tick %llu differs\n", static_cast<unsigned long long>(t));
+  for (std::uint64_t t : r.mismatch_ticks)
+    std::fprintf(stderr, "bins-replay: tick %llu differs\n", static_cast<unsigned long long>(t));
   std::string out = kHeader;
   out.reserve(r.estimates.size() * 180 + 64);
   for (const hal::EstimateMessage& m : r.estimates) append_row(out, m);
@@ -152,8 +154,8 @@ int replay_grid(const std::vector<hal::GyroSample>& samples, const Params& param
   const ExecutiveCounters& c = ex.counters();
   std::fprintf(stderr, "bins-replay: %zu samples, %llu ticks, %llu accepted, %llu rejected, filter %s\n",
                samples.size(), static_cast<unsigned long long>(c.ticks),
-               static_cast<unsigned long long>(c.samples_accepted),
-               static_cast<unsigned long long>(c.rejected_total()), to_string(params.filter.kind));
+               static_cast<unsigned long long>(c.samples_accepted), static_cast<unsigned long long>(c.rejected_total()),
+               to_string(params.filter.kind));
   return write_out(out_path, out);
 }
 }  // namespace
@@ -163,16 +165,17 @@ int main(int argc, char** argv) {
   std::string input, out_path = "-", config_path, filter, format = "auto", frames_path;
   double liftoff_s = NAN;
   app.add_option("input", input, "recorded samples: CSV (t_s,gx_dps,gy_dps,gz_dps) or a candump -l log of bins-fw")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--format", format, "input format")->check(CLI::IsMember({"auto", "csv", "candump"}));
   app.add_option("--out", out_path, "output CSV (t_s,wx_dps,wy_dps,wz_dps,sx_dps,sy_dps,sz_dps,mode); - = stdout");
   app.add_option("--frames-out", frames_path, "exact replay: the replay's own frames as a candump -l log");
   app.add_option("--config", config_path, "firmware TOML config (the flight's: filter, executive, [can] ids)")
       ->check(CLI::ExistingFile);
-  app.add_option("--filter", filter, "override filter.kind")
-      ->check(CLI::IsMember({"paper", "flight"}));
-  app.add_option("--liftoff-s", liftoff_s,
-                 "override: lift-off at this input time, s (candump logs: Unix time; logged lift-off commands ignored)");
+  app.add_option("--filter", filter, "override filter.kind")->check(CLI::IsMember({"paper", "flight"}));
+  app.add_option(
+      "--liftoff-s", liftoff_s,
+      "override: lift-off at this input time, s (candump logs: Unix time; logged lift-off commands ignored)");
   CLI11_PARSE(app, argc, argv);
 
   Params params;

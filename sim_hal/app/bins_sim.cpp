@@ -36,8 +36,13 @@ int main(int argc, char** argv) {
   app.add_option("--filter", filter, "filter kind (default: the config's filter.kind)")
       ->check(CLI::IsMember({"paper", "flight"}));
   app.add_option("--runs", runs, "Monte-Carlo runs")->check(CLI::Range(1u, 100000u));
-  app.add_option_function<std::uint64_t>("--seed", [&](std::uint64_t s) { seed = s; seed_given = true; },
-                                         "base seed (default: the config's sim.seed)");
+  app.add_option_function<std::uint64_t>(
+      "--seed",
+      [&](std::uint64_t s) {
+        seed = s;
+        seed_given = true;
+      },
+      "base seed (default: the config's sim.seed)");
   app.add_option("--out", out_dir, "output directory (summary.json, errors.csv, gyro.csv, truth.csv, errors.png)");
   app.add_option("--config", config_path, "TOML config (default: built-in defaults = firmware/config/default.toml)")
       ->check(CLI::ExistingFile);
@@ -82,8 +87,8 @@ int main(int argc, char** argv) {
     std::istringstream is(d);
     if (!(is >> a >> colon >> b) || colon != ':' || a < 0 || b <= 0 ||
         opt.faults.num_dropouts >= sim::SimFaults::kMaxDropouts) {
-      std::cerr << "bins-sim: --dropout '" << d << "': expected START_S:LEN_S (at most "
-                << sim::SimFaults::kMaxDropouts << ")\n";
+      std::cerr << "bins-sim: --dropout '" << d << "': expected START_S:LEN_S (at most " << sim::SimFaults::kMaxDropouts
+                << ")\n";
       return 2;
     }
     const auto i = static_cast<std::size_t>(opt.faults.num_dropouts++);
@@ -95,8 +100,8 @@ int main(int argc, char** argv) {
     opt.progress = [](std::uint32_t done, std::uint32_t total) {
       const int w = 40;
       const int f = static_cast<int>(w * done / total);
-      std::fprintf(stderr, "\r[%.*s%*s] %u/%u runs", f, "########################################", w - f, "",
-                   done, total);
+      std::fprintf(stderr, "\r[%.*s%*s] %u/%u runs", f, "########################################", w - f, "", done,
+                   total);
       if (done == total) std::fputc('\n', stderr);
     };
   }
@@ -108,14 +113,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   sim::McResult res = sim::run_monte_carlo(opt);
-  sim::ReportInfo info{profile, to_string(opt.kind), runs, opt.seed, params.executive.period_s,
-                       alloc::hook_linked()};
+  sim::ReportInfo info{profile, to_string(opt.kind), runs, opt.seed, params.executive.period_s, alloc::hook_linked()};
   if (!quiet) sim::print_table(std::cout, res, info, params);
   const std::string err = sim::write_outputs(out_dir, res, info, params, !no_plot);
   if (!err.empty()) {
     std::cerr << "bins-sim: " << err << "\n";
     return 1;
   }
-  if (!quiet) std::cout << "report: " << fs::path(out_dir) / "summary.json" << "\n";
+  if (!quiet)
+    std::cout << "report: " << fs::path(out_dir) / "summary.json"
+              << "\n";
   return 0;
 }

@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   std::string config_path;
   app::RunOptions opt;
   cli.add_option("--config", config_path, "firmware TOML config ([sim] configures the sensor)")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   cli.add_option("--once", opt.once, "run this many ticks, then exit");
   CLI11_PARSE(cli, argc, argv);
 

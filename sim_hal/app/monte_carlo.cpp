@@ -64,30 +64,29 @@ std::array<double, 2> nees_band95(int dof, std::uint32_t runs) {
     const double c = 1.0 - a + z * std::sqrt(a);
     return k * c * c * c;
   };
-  return {q(-1.959963984540054) / static_cast<double>(runs),
-          q(1.959963984540054) / static_cast<double>(runs)};
+  return {q(-1.959963984540054) / static_cast<double>(runs), q(1.959963984540054) / static_cast<double>(runs)};
 }
 
 namespace {
 
-struct RunAccumulator {          // per worker: histograms (order-free merges)
+struct RunAccumulator {  // per worker: histograms (order-free merges)
   std::vector<StageStats> stages;
   AbsErrorHistogram flight_abs;
 };
 
-struct PerRun {                  // per run: sums merged in run order (determinism)
+struct PerRun {  // per run: sums merged in run order (determinism)
   std::vector<double> nees_sum;
   std::vector<std::uint64_t> nees_n;
-  std::vector<double> delay_s;   // per event (stage >= 1); NaN if no reaction
-  FlightStats flight;            // sums only (its histogram lives in the accumulator)
+  std::vector<double> delay_s;  // per event (stage >= 1); NaN if no reaction
+  FlightStats flight;           // sums only (its histogram lives in the accumulator)
   bool degraded_in_flight = false;
 };
 
 // Records every published estimate against the truth of the sample behind it.
 class Recorder final : public hal::EstimateOutput {
  public:
-  Recorder(const Params& p, const SimGyroInput& gyro, const RateFilter& filter,
-           RunAccumulator& acc, PerRun& pr, double settle_s, std::vector<Run0Row>* rows)
+  Recorder(const Params& p, const SimGyroInput& gyro, const RateFilter& filter, RunAccumulator& acc, PerRun& pr,
+           double settle_s, std::vector<Run0Row>* rows)
       : p_(p), gyro_(gyro), filter_(filter), acc_(acc), pr_(pr), settle_s_(settle_s), rows_(rows) {
     pr_.nees_sum.assign(p.program.num_stages, 0.0);
     pr_.nees_n.assign(p.program.num_stages, 0);
@@ -138,8 +137,7 @@ class Recorder final : public hal::EstimateOutput {
       ++pr_.nees_n[su];
     }
     // Detection: first re-opening at or after each program event (stage >= 1).
-    if (si >= 1 && std::isnan(pr_.delay_s[su - 1]) &&
-        (m.health & health_mask(kHealthFilterReopened)) != 0) {
+    if (si >= 1 && std::isnan(pr_.delay_s[su - 1]) && (m.health & health_mask(kHealthFilterReopened)) != 0) {
       pr_.delay_s[su - 1] = ft - p_.program.stages[su].start_s;
     }
     return hal::Status::kOk;
@@ -185,9 +183,8 @@ struct RunTotals {
   double first_degraded_s = kNan, first_recovered_s = kNan;
 };
 
-RunTotals run_one(const McOptions& opt, std::uint32_t run, RunAccumulator& acc, PerRun& pr,
-                  std::vector<Run0Row>* rows, std::vector<hal::GyroSample>* samples,
-                  std::vector<GyroTruthSample>* truth) {
+RunTotals run_one(const McOptions& opt, std::uint32_t run, RunAccumulator& acc, PerRun& pr, std::vector<Run0Row>* rows,
+                  std::vector<hal::GyroSample>* samples, std::vector<GyroTruthSample>* truth) {
   Params p = opt.params;
   if (opt.true_calibration) {
     GyroModel drawn(p.sim, p.program);  // the same draws the rig's sensor makes

@@ -18,8 +18,7 @@ struct ReplayInput {
   bool candump = false;  // read as a candump log: times are bus receive times, seq the sensor's count
 };
 
-inline ReplayInput read_replay_input(const std::string& text, const std::string& format,
-                                     const Params& params) {
+inline ReplayInput read_replay_input(const std::string& text, const std::string& format, const Params& params) {
   ReplayInput r;
   const bool looks_candump = !text.empty() && text[0] == '(';
   if (format == "candump" || (format == "auto" && looks_candump)) {

@@ -24,8 +24,8 @@ double paper_band_dps(std::size_t stage);
 
 void print_table(std::ostream& os, const McResult& r, const ReportInfo& info, const Params& p);
 // Returns "" on success, else an error message. Files are written whole or not at all.
-std::string write_outputs(const std::string& dir, const McResult& r, const ReportInfo& info,
-                          const Params& p, bool plot);
+std::string write_outputs(const std::string& dir, const McResult& r, const ReportInfo& info, const Params& p,
+                          bool plot);
 std::string summary_json(const McResult& r, const ReportInfo& info, const Params& p);
 
 }  // namespace bins::sim

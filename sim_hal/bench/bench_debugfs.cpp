@@ -7,8 +7,7 @@
 namespace bins::bench {
 
 using sim::trim;
-namespace {
-}  // namespace
+namespace {}  // namespace
 
 bool parse_debugfs_gpio(const std::string& text, const std::string& chip, const std::vector<std::uint32_t>& offsets,
                         std::vector<DebugfsLine>& out) {

@@ -12,7 +12,7 @@ namespace bins::bench {
 struct DebugfsLine {
   bool found = false;  // requested by someone (only requested lines are listed)
   bool output = false;
-  int level = -1;      // 1 hi, 0 lo, -1 unknown
+  int level = -1;  // 1 hi, 0 lo, -1 unknown
   std::string consumer;
 };
 // Parses the kernel's gpiolib debugfs text for `chip` (e.g. "gpiochip0").

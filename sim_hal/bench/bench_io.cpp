@@ -20,7 +20,6 @@ namespace bins::bench {
 using sim::trim;
 namespace {
 
-
 std::string slurp(const std::string& path) {
   std::ifstream f(path);
   std::stringstream ss;
@@ -159,8 +158,8 @@ std::unique_ptr<FlagSensor> make_flag_sensor(const Scenario& sc, std::string& er
     std::vector<std::uint32_t> offs;
     for (const auto& x : sc.flag_lines) offs.push_back(x.offset);
     if (!parse_debugfs_gpio(slurp("/sys/kernel/debug/gpio"), sc.flags_chip, offs, l)) {
-      error = "flags: " + sc.flags_chip +
-              " not listed in /sys/kernel/debug/gpio (debugfs not mounted, or no such chip)";
+      error =
+          "flags: " + sc.flags_chip + " not listed in /sys/kernel/debug/gpio (debugfs not mounted, or no such chip)";
       return nullptr;
     }
     return std::make_unique<DebugfsSensor>(sc);
@@ -175,8 +174,8 @@ std::unique_ptr<FlagSensor> make_flag_sensor(const Scenario& sc, std::string& er
     for (const auto& x : sc.flag_lines) {
       gpiod_line* l = gpiod_chip_get_line(chip, x.offset);
       if (l == nullptr || gpiod_line_request_input(l, "bins-bench") != 0) {
-        error = "flags: cannot request " + sc.flags_chip + " line " + std::to_string(x.offset) + " as input: " +
-                std::strerror(errno);
+        error = "flags: cannot request " + sc.flags_chip + " line " + std::to_string(x.offset) +
+                " as input: " + std::strerror(errno);
         for (auto* r : lines) gpiod_line_release(r);
         gpiod_chip_close(chip);
         return nullptr;
@@ -215,7 +214,8 @@ std::vector<std::string> can_interfaces() {
   if (d == nullptr) return out;
   while (dirent* e = readdir(d)) {
     if (e->d_name[0] == '.') continue;
-    if (trim(slurp(std::string("/sys/class/net/") + e->d_name + "/type")).rfind("280", 0) == 0) out.push_back(e->d_name);
+    if (trim(slurp(std::string("/sys/class/net/") + e->d_name + "/type")).rfind("280", 0) == 0)
+      out.push_back(e->d_name);
   }
   closedir(d);
   return out;

@@ -27,12 +27,12 @@ std::string hexs(std::uint32_t v) {
 struct Acc {
   std::vector<Check>& out;
   void le(std::string name, double fig, double lim, std::string unit, std::string what) {
-    out.push_back({std::move(name), std::move(what), fig, lim, std::move(unit), "<=",
-                   std::isfinite(fig) && fig <= lim});
+    out.push_back(
+        {std::move(name), std::move(what), fig, lim, std::move(unit), "<=", std::isfinite(fig) && fig <= lim});
   }
   void ge(std::string name, double fig, double lim, std::string unit, std::string what) {
-    out.push_back({std::move(name), std::move(what), fig, lim, std::move(unit), ">=",
-                   std::isfinite(fig) && fig >= lim});
+    out.push_back(
+        {std::move(name), std::move(what), fig, lim, std::move(unit), ">=", std::isfinite(fig) && fig >= lim});
   }
   void flag(std::string name, bool pass, std::string what) {
     out.push_back({std::move(name), std::move(what), pass ? 1.0 : 0.0, 1.0, "", "==", pass});
@@ -96,7 +96,8 @@ void judge_schedule(Acc& a, const JudgeInput& in, const FlagSchedule& fs) {
     for (const FlagSample& f : rec.flags) {
       if (!f.ok) continue;
       ++n;
-      gpio_bad += mismatch(static_cast<std::uint32_t>(f.word), sensed & static_cast<std::uint32_t>(f.known), utc(f.t_s));
+      gpio_bad +=
+          mismatch(static_cast<std::uint32_t>(f.word), sensed & static_cast<std::uint32_t>(f.known), utc(f.t_s));
     }
     a.le("gpio.flags_vs_schedule", n > 0 ? gpio_bad : kNaN, 0.0, "reads",
          "flag lines differ from the bench's schedule (" + std::to_string(n) + " reads, lines of bits mask 0x" +
@@ -142,8 +143,8 @@ double percentile(std::vector<double> v, double q) {
 
 int sample_before(const Record& rec, double t_s) {
   // sent[] is in time order; binary search then walk back over silenced ones.
-  auto it = std::upper_bound(rec.sent.begin(), rec.sent.end(), t_s,
-                             [](double t, const SentSample& s) { return t < s.t_s; });
+  auto it =
+      std::upper_bound(rec.sent.begin(), rec.sent.end(), t_s, [](double t, const SentSample& s) { return t < s.t_s; });
   int i = static_cast<int>(it - rec.sent.begin()) - 1;
   while (i >= 0 && !rec.sent[static_cast<std::size_t>(i)].sent) --i;
   return i;
@@ -260,21 +261,21 @@ Verdict judge(const JudgeInput& in) {
     }
   }
   a.le("latency.p99_ms", percentile(lat_ms, 0.99), lim.latency_p99_ms, "ms",
-       fmt("gyro sample sent -> estimate received, n=%.0f, median %.2f ms",
-           static_cast<double>(lat_ms.size()), percentile(lat_ms, 0.5)));
+       fmt("gyro sample sent -> estimate received, n=%.0f, median %.2f ms", static_cast<double>(lat_ms.size()),
+           percentile(lat_ms, 0.5)));
   a.le("latency.max_ms", percentile(lat_ms, 1.0), lim.latency_max_ms, "ms", "worst sample-to-estimate latency");
   for (std::size_t st = 0; st < n_stages; ++st) {
     if (st >= lim.band_dps.size()) break;
     for (int ax = 0; ax < 3; ++ax) {
       const std::string name = "accuracy.stage" + std::to_string(st) + "." + kAxis[ax] + ".settled_max";
       a.le(name, stage_n[st] > 0 ? stage_max[st][static_cast<std::size_t>(ax)] : kNaN, lim.band_dps[st], "deg/s",
-           fmt("max |estimate - truth| over %.0f settled ticks of stage %.0f", stage_n[st],
-               static_cast<double>(st)));
+           fmt("max |estimate - truth| over %.0f settled ticks of stage %.0f", stage_n[st], static_cast<double>(st)));
     }
   }
-  a.ge("accuracy.sigma_coverage", judged > 0 ? static_cast<double>(covered) / judged : kNaN,
-       lim.sigma_coverage_min, "fraction",
-       fmt("settled errors within the published 3 sigma (sigma floored at %.4g, plus half the rate resolution %.4g deg/s)",
+  a.ge("accuracy.sigma_coverage", judged > 0 ? static_cast<double>(covered) / judged : kNaN, lim.sigma_coverage_min,
+       "fraction",
+       fmt("settled errors within the published 3 sigma (sigma floored at %.4g, plus half the rate resolution %.4g "
+           "deg/s)",
            lim.sigma_resolution_dps, lim.rate_resolution_dps));
 
   // --- modes and lift-off -----------------------------------------------------------
@@ -315,8 +316,8 @@ Verdict judge(const JudgeInput& in) {
     const double dur = (f.kind == FaultKind::kSilence ? f.count : std::max(1, f.count)) * period;
     const std::string base = "fault" + std::to_string(fi) + "." + to_string(f.kind);
     const std::uint32_t bit = health_bit_of(f.kind);
-    const bool degrade = f.kind == FaultKind::kSilence &&
-                         f.count >= static_cast<int>(in.executive.silence_limit_samples);
+    const bool degrade =
+        f.kind == FaultKind::kSilence && f.count >= static_cast<int>(in.executive.silence_limit_samples);
     double first_bit = kNaN, first_deg = kNaN, recovered = kNaN, worst = 0;
     std::uint32_t rej0 = 0, rej1 = 0;
     bool have_rej0 = false;
@@ -338,8 +339,8 @@ Verdict judge(const JudgeInput& in) {
       if (t.valid && si >= 0) {
         const SentSample& s = rec.sent[static_cast<std::size_t>(si)];
         for (int ax = 0; ax < 3; ++ax)
-          worst = std::max(worst, std::fabs(t.rate_dps[static_cast<std::size_t>(ax)] -
-                                            s.truth_dps[static_cast<std::size_t>(ax)]));
+          worst = std::max(
+              worst, std::fabs(t.rate_dps[static_cast<std::size_t>(ax)] - s.truth_dps[static_cast<std::size_t>(ax)]));
       }
     }
     const double react_lim_ms = (dur + 3 * period) * 1e3;
@@ -352,8 +353,7 @@ Verdict judge(const JudgeInput& in) {
         a.le(base + ".sensor_silent_bit_ms", std::isfinite(first_bit) ? (first_bit - t0) * 1e3 : kNaN, lim_ms, "ms",
              "health bit sensor_silent raised");
         a.le(base + ".recovered_after_ms", std::isfinite(recovered) ? (recovered - (t0 + dur)) * 1e3 : kNaN,
-             (in.executive.recover_good_samples + 3) * period * 1e3, "ms",
-             "samples resume -> back to NAVIGATE");
+             (in.executive.recover_good_samples + 3) * period * 1e3, "ms", "samples resume -> back to NAVIGATE");
       } else {
         a.flag(base + ".no_degrade", !std::isfinite(first_deg),
                fmt("silence of %.0f samples (< limit %.0f) must not degrade", f.count,
@@ -418,8 +418,9 @@ Verdict judge(const JudgeInput& in) {
     const double n = static_cast<double>(rec.flags.size());
     a.ge("gpio.samples", n, 10, "reads", "bench-side reads of the firmware's output lines");
     a.le("gpio.read_errors", bad_reads, 0, "reads", "reads where a sensed line was not held as an output");
-    a.le("gpio.consumer_mismatch", bad_consumer, 0, "reads",
-         "line holder is '" + sc.expect_consumer + "'" + (seen_consumer.empty() ? "" : ", saw '" + seen_consumer + "'"));
+    a.le(
+        "gpio.consumer_mismatch", bad_consumer, 0, "reads",
+        "line holder is '" + sc.expect_consumer + "'" + (seen_consumer.empty() ? "" : ", saw '" + seen_consumer + "'"));
     a.le("gpio.visibility_vs_can", mism_flags, lim.flag_mismatch_max, "reads",
          "flag lines disagree with the CAN VisibilityFlags of the same tick");
     bool hb_sensed = false, nav_sensed = false, healthy_sensed = false;
@@ -433,8 +434,8 @@ Verdict judge(const JudgeInput& in) {
     if (healthy_sensed)
       a.le("gpio.healthy_vs_health", mism_healthy, 0, "reads", "healthy line vs CAN Health fault bits");
     if (hb_sensed)
-      a.ge("gpio.heartbeat_toggle_fraction", hb_n > 0 ? static_cast<double>(hb_changes) / hb_n : kNaN, 0.5,
-           "fraction", "heartbeat line changed between consecutive reads (toggles every tick)");
+      a.ge("gpio.heartbeat_toggle_fraction", hb_n > 0 ? static_cast<double>(hb_changes) / hb_n : kNaN, 0.5, "fraction",
+           "heartbeat line changed between consecutive reads (toggles every tick)");
   }
   if (in.schedule != nullptr) judge_schedule(a, in, *in.schedule);
   return v;

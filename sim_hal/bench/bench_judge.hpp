@@ -10,9 +10,9 @@ namespace bins::bench {
 struct JudgeInput {
   const Scenario& scenario;
   const Record& record;
-  const FlightProgram& program;       // the firmware's program (its config)
-  const ExecutiveParams& executive;   // the firmware's executive limits (its config)
-  PlatformFloor floor;                // optional timing floor, same boot
+  const FlightProgram& program;            // the firmware's program (its config)
+  const ExecutiveParams& executive;        // the firmware's executive limits (its config)
+  PlatformFloor floor;                     // optional timing floor, same boot
   const FlagSchedule* schedule = nullptr;  // expected visibility flags (firmware [visibility] enabled)
 };
 

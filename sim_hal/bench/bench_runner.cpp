@@ -37,7 +37,8 @@ class Player {
     bus_ = std::make_unique<hal_linux::SocketCanIface>(clock_, cc);
     if (bus_->open() != hal::Status::kOk)
       return abort("cannot open a raw CAN socket on '" + opt_.iface + "' (errno " +
-                   std::to_string(bus_->counters().last_errno) + ": " + std::strerror(bus_->counters().last_errno) + ")");
+                   std::to_string(bus_->counters().last_errno) + ": " + std::strerror(bus_->counters().last_errno) +
+                   ")");
     std::string err;
     if (sc_.flags != FlagSenseMethod::kNone && !(flags_ = make_flag_sensor(sc_, err))) return abort(err);
     if (sc_.liftoff == LiftoffMethod::kExec || sc_.liftoff == LiftoffMethod::kGpio) {
@@ -223,8 +224,9 @@ class Player {
       const hal::Status st = bus_->receive(f);
       if (st == hal::Status::kEmpty) break;
       if (st == hal::Status::kDown || st == hal::Status::kNoDevice) {
-        if (rec_.abort_reason.empty()) rec_.abort_reason = "interface '" + opt_.iface + "' went " +
-                                                           (st == hal::Status::kDown ? "down" : "away") + " during the run";
+        if (rec_.abort_reason.empty())
+          rec_.abort_reason =
+              "interface '" + opt_.iface + "' went " + (st == hal::Status::kDown ? "down" : "away") + " during the run";
         break;
       }
       if (st != hal::Status::kOk) break;
@@ -238,8 +240,7 @@ class Player {
   }
 
   FwTick& tick_for(std::uint8_t counter, double t, bool first_frame_of_tick, bool FwTick::*has) {
-    if (rec_.ticks.empty() || first_frame_of_tick || rec_.ticks.back().counter != counter ||
-        rec_.ticks.back().*has) {
+    if (rec_.ticks.empty() || first_frame_of_tick || rec_.ticks.back().counter != counter || rec_.ticks.back().*has) {
       FwTick nt;
       nt.t_s = t;
       nt.t_read_s = t_read_;

@@ -20,7 +20,7 @@ namespace bins::bench {
 
 struct RunOptions {
   std::string iface = "can0";
-  bool progress = true;      // one line per second of play on stderr
+  bool progress = true;  // one line per second of play on stderr
   std::FILE* log = stderr;
 };
 

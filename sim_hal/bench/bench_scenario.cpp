@@ -1,9 +1,9 @@
 #include "bench_scenario.hpp"
 
+#include <toml++/toml.h>
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 namespace bins::bench {
 
@@ -66,8 +66,9 @@ struct Reader {
     if (n == nullptr) return true;
     auto d = n->value<long long>();
     if (!d || !n->is_integer()) return fail(prefix + key, "expected an integer");
-    if (*d < lo || *d > hi) return fail(prefix + key, "value " + std::to_string(*d) + " outside [" +
-                                                     std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    if (*d < lo || *d > hi)
+      return fail(prefix + key,
+                  "value " + std::to_string(*d) + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     v = static_cast<I>(*d);
     return true;
   }
@@ -113,7 +114,8 @@ bool parse(Reader& r, const toml::table& root, Scenario& sc) {
     else if (m == "can-command") sc.liftoff = LiftoffMethod::kCanCommand;
     else if (m == "gpio") sc.liftoff = LiftoffMethod::kGpio;
     else return r.fail(p + "method", "'" + m + "' is not none, exec, can-command or gpio");
-    if (sc.liftoff == LiftoffMethod::kExec && sc.liftoff_exec.empty()) return r.fail(p + "exec", "required for method exec");
+    if (sc.liftoff == LiftoffMethod::kExec && sc.liftoff_exec.empty())
+      return r.fail(p + "exec", "required for method exec");
     if (sc.liftoff == LiftoffMethod::kGpio && sc.liftoff_gpio_chip.empty())
       return r.fail(p + "gpio_chip", "required for method gpio");
   }
@@ -139,7 +141,8 @@ bool parse(Reader& r, const toml::table& root, Scenario& sc) {
         sc.flag_lines.push_back({static_cast<std::uint32_t>(*b), static_cast<std::uint32_t>(*o)});
       }
     }
-    if (sc.flags != FlagSenseMethod::kNone && sc.flag_lines.empty()) return r.fail(p + "lines", "required when sensing");
+    if (sc.flags != FlagSenseMethod::kNone && sc.flag_lines.empty())
+      return r.fail(p + "lines", "required when sensing");
   }
   if (const auto* arr = root["fault"].as_array()) {
     for (std::size_t i = 0; i < arr->size(); ++i) {
@@ -153,7 +156,8 @@ bool parse(Reader& r, const toml::table& root, Scenario& sc) {
           !r.num(*t, p, "magnitude_dps", f.magnitude_dps, 0.1, 300.0))
         return false;
       if (!fault_from_string(kind, f.kind))
-        return r.fail(p + "kind", "'" + kind + "' is not silence, bad-crc, wrong-dlc, nan, outlier, seq-gap or duplicate");
+        return r.fail(p + "kind",
+                      "'" + kind + "' is not silence, bad-crc, wrong-dlc, nan, outlier, seq-gap or duplicate");
       if (f.at_flight_s >= sc.flight_s) return r.fail(p + "at_flight_s", "after the end of the flight phase");
       sc.faults.push_back(f);
     }
@@ -161,10 +165,11 @@ bool parse(Reader& r, const toml::table& root, Scenario& sc) {
   if (const auto* t = root["limits"].as_table()) {
     const std::string p = "limits.";
     Limits& l = sc.limits;
-    if (!r.keys(*t, p, {"period_tolerance_ms", "period_p99_ms", "extra_missed_ticks", "latency_p99_ms",
-                        "latency_max_ms", "band_dps", "settle_s", "sigma_coverage_min", "liftoff_max_s",
-                        "startup_timeout_s", "error_frame_abort_s", "flag_mismatch_max", "schedule_tolerance_ms",
-                        "flag_edge_delay_ms", "min_schedule_edges"}) ||
+    if (!r.keys(
+            *t, p,
+            {"period_tolerance_ms", "period_p99_ms", "extra_missed_ticks", "latency_p99_ms", "latency_max_ms",
+             "band_dps", "settle_s", "sigma_coverage_min", "liftoff_max_s", "startup_timeout_s", "error_frame_abort_s",
+             "flag_mismatch_max", "schedule_tolerance_ms", "flag_edge_delay_ms", "min_schedule_edges"}) ||
         !r.num(*t, p, "period_tolerance_ms", l.period_tolerance_ms, 0.001, 100) ||
         !r.num(*t, p, "period_p99_ms", l.period_p99_ms, 0, 1000) ||
         !r.num(*t, p, "extra_missed_ticks", l.extra_missed_ticks, 0, 100000) ||
@@ -184,7 +189,8 @@ bool parse(Reader& r, const toml::table& root, Scenario& sc) {
       l.band_dps.clear();
       for (std::size_t i = 0; i < b->size(); ++i) {
         auto d = b->get(i)->value<double>();
-        if (!d || !(*d > 0 && *d < 100)) return r.fail(p + "band_dps[" + std::to_string(i) + "]", "expected 0 < band < 100 deg/s");
+        if (!d || !(*d > 0 && *d < 100))
+          return r.fail(p + "band_dps[" + std::to_string(i) + "]", "expected 0 < band < 100 deg/s");
         l.band_dps.push_back(*d);
       }
       if (l.band_dps.empty()) return r.fail(p + "band_dps", "at least one band");

@@ -42,8 +42,8 @@ std::vector<FlagSchedule::Edge> FlagSchedule::edges(double a, double b) const {
   return v;
 }
 
-bool compute_flag_schedule(const bv::VisibilityParams& p, double t0, double t1, FlagSchedule& out,
-                           std::string& error, std::vector<std::string>& warnings) {
+bool compute_flag_schedule(const bv::VisibilityParams& p, double t0, double t1, FlagSchedule& out, std::string& error,
+                           std::vector<std::string>& warnings) {
   out = FlagSchedule{};
   out.start_utc_s = t0;
   out.stop_utc_s = t1;
@@ -75,8 +75,8 @@ bool compute_flag_schedule(const bv::VisibilityParams& p, double t0, double t1, 
     if (bv::parse_tle_buffer_skip_bad(text.data(), text.size(), tl.data(), tl.size(), n, errs, 1) > 0)
       warnings.push_back(path + ": bad TLE entries skipped (the firmware skips them too)");
     for (std::size_t k = 0; k < n; ++k) {
-      const bool mapped = std::any_of(p.flags.begin(), p.flags.end(),
-                                      [&](const auto& m) { return m.satellite == tl[k].name; });
+      const bool mapped =
+          std::any_of(p.flags.begin(), p.flags.end(), [&](const auto& m) { return m.satellite == tl[k].name; });
       bv::Sgp4Error se;
       if (mapped && con->add(tl[k], se) != bv::AddStatus::kOk)
         warnings.push_back(path + ": satellite '" + std::string(tl[k].name) + "' rejected");
@@ -105,15 +105,13 @@ bool compute_flag_schedule(const bv::VisibilityParams& p, double t0, double t1, 
     for (std::size_t s = 0; s < con->size(); ++s)
       if (m.satellite == con->sat(s).tle.name) out.mask |= 1u << m.bit;
   // Merge overlapping intervals of one bit (several pairs OR-ed onto it).
-  std::sort(out.on.begin(), out.on.end(), [](const auto& a, const auto& b) {
-    return a.bit != b.bit ? a.bit < b.bit : a.on_utc_s < b.on_utc_s;
-  });
+  std::sort(out.on.begin(), out.on.end(),
+            [](const auto& a, const auto& b) { return a.bit != b.bit ? a.bit < b.bit : a.on_utc_s < b.on_utc_s; });
   std::vector<FlagSchedule::Interval> merged;
   for (const auto& i : out.on) {
     if (!merged.empty() && merged.back().bit == i.bit && i.on_utc_s <= merged.back().off_utc_s)
       merged.back().off_utc_s = std::max(merged.back().off_utc_s, i.off_utc_s);
-    else
-      merged.push_back(i);
+    else merged.push_back(i);
   }
   out.on = std::move(merged);
   return true;

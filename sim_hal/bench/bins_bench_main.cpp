@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
   bool quiet = false;
   run->add_option("--iface", iface, "CAN interface the firmware is on (bench side)")->required();
   run->add_option("--config", config_path, "The firmware's TOML config (CAN ids, period, program, sim model)")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   run->add_option("--scenario", scenario_path, "Bench scenario TOML")->required()->check(CLI::ExistingFile);
   run->add_option("--out", out_dir, "Report directory (report.json, report.md, *.svg, ticks.csv)");
   run->add_option("--floor-n", floor_n, "First measure this many platform clock_nanosleep wake-ups (timing floor)")
@@ -91,7 +92,8 @@ int main(int argc, char** argv) {
   sc.limits.sigma_resolution_dps = bins::protocol::message_def(bins::protocol::Message::kSigma).signals[0].factor;
   bins::bench::PlatformFloor floor;
   if (floor_n > 0) {
-    const auto s = bins::bench::measure_platform_jitter(floor_n, static_cast<std::int64_t>(fw.executive.period_s * 1e9), false);
+    const auto s =
+        bins::bench::measure_platform_jitter(floor_n, static_cast<std::int64_t>(fw.executive.period_s * 1e9), false);
     floor = {true, s.n, s.median_us, s.p99_us, s.max_us, s.missed};
     std::fprintf(stderr, "bins-bench: platform floor: lateness p50 %.0f us, p99 %.0f us, max %.0f us, missed %d/%d\n",
                  s.median_us, s.p99_us, s.max_us, s.missed, s.n);
@@ -127,8 +129,10 @@ int main(int argc, char** argv) {
   if (floor_thread.joinable()) {
     floor_thread.join();
     floor = {true, during.n, during.median_us, during.p99_us, during.max_us, during.missed};
-    std::fprintf(stderr, "bins-bench: platform floor during the run: lateness p50 %.0f us, p99 %.0f us, max %.0f us, "
-                 "late > half a period %d/%d\n", during.median_us, during.p99_us, during.max_us, during.missed, during.n);
+    std::fprintf(stderr,
+                 "bins-bench: platform floor during the run: lateness p50 %.0f us, p99 %.0f us, max %.0f us, "
+                 "late > half a period %d/%d\n",
+                 during.median_us, during.p99_us, during.max_us, during.missed, during.n);
   }
   // Expected visibility flags over the run (+ margins), from the firmware's own
   // [visibility] config, by the schedule's independent `scan` method.

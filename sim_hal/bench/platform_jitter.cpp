@@ -17,9 +17,7 @@ LatenessStats lateness_stats(std::vector<double> v, double period_us) {
   s.n = static_cast<int>(v.size());
   if (v.empty()) return s;
   std::sort(v.begin(), v.end());
-  auto at = [&](double q) {
-    return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
-  };
+  auto at = [&](double q) { return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))]; };
   s.min_us = v.front();
   s.median_us = at(0.5);
   s.p99_us = at(0.99);
@@ -47,11 +45,10 @@ LatenessStats measure_platform_jitter(int n, std::int64_t period_ns, bool fifo) 
       next.tv_nsec -= 1000000000L;
       ++next.tv_sec;
     }
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
-    }
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {}
     clock_gettime(CLOCK_MONOTONIC, &now);
-    const double d = static_cast<double>(now.tv_sec - next.tv_sec) * 1e6 +
-                     static_cast<double>(now.tv_nsec - next.tv_nsec) / 1e3;
+    const double d =
+        static_cast<double>(now.tv_sec - next.tv_sec) * 1e6 + static_cast<double>(now.tv_nsec - next.tv_nsec) / 1e3;
     late.push_back(d);
   }
   if (fifo) {

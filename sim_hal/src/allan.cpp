@@ -60,7 +60,8 @@ namespace {
 bool solve_subset(const Curve& c, const std::vector<double>& sd, unsigned mask, Coefficients& out, double& chi2,
                   Eigen::Matrix3d* cov) {
   std::vector<int> cols;
-  for (int i = 0; i < 3; ++i) if ((mask >> i) & 1u) cols.push_back(i);
+  for (int i = 0; i < 3; ++i)
+    if ((mask >> i) & 1u) cols.push_back(i);
   const auto rows = static_cast<Eigen::Index>(c.tau_s.size());
   const auto k = static_cast<Eigen::Index>(cols.size());
   Eigen::MatrixXd a(rows, k);

@@ -6,9 +6,7 @@
 
 namespace bins::sim {
 
-double avar_white(double sigma_dps, double period_s, double tau_s) {
-  return sigma_dps * sigma_dps * period_s / tau_s;
-}
+double avar_white(double sigma_dps, double period_s, double tau_s) { return sigma_dps * sigma_dps * period_s / tau_s; }
 
 double avar_gauss_markov(double sigma_dps, double tc_s, double tau_s) {
   const double a = tau_s / tc_s;
@@ -33,9 +31,7 @@ double avar_random_walk(double k, double period_s, double tau_s) {
 
 FlickerSum FlickerSum::make(double b_dps, double tau_min_s, double tau_max_s) {
   FlickerSum f;
-  for (double tc = tau_min_s; tc <= tau_max_s * (1.0 + 1e-9) && f.n < kMaxTerms; tc *= 10.0) {
-    f.tc_s[f.n++] = tc;
-  }
+  for (double tc = tau_min_s; tc <= tau_max_s * (1.0 + 1e-9) && f.n < kMaxTerms; tc *= 10.0) { f.tc_s[f.n++] = tc; }
   // Mean Allan variance of the unit-sigma sum over the flat band, 10 points per decade.
   f.term_sigma_dps = 1.0;
   double sum = 0.0;
@@ -69,8 +65,7 @@ double FlickerSum::ripple() const {
 
 InRunBias::InRunBias(const SimErrorModelParams& e) : e_(e) {
   if (e.bias_instability_dps > 0.0) {
-    flicker_ = FlickerSum::make(e.bias_instability_dps, e.bias_instability_tau_min_s,
-                                e.bias_instability_tau_max_s);
+    flicker_ = FlickerSum::make(e.bias_instability_dps, e.bias_instability_tau_min_s, e.bias_instability_tau_max_s);
     for (std::size_t i = 0; i < flicker_.n; ++i) {
       gm_[num_gm_].sigma = flicker_.term_sigma_dps;
       gm_[num_gm_++].tc = flicker_.tc_s[i];
@@ -111,7 +106,10 @@ const Vec3& InRunBias::step(std::mt19937_64& rng, double dt_s) {
   double pending = 0.0;
   bool have = false;
   auto normal = [&]() {
-    if (have) { have = false; return pending; }
+    if (have) {
+      have = false;
+      return pending;
+    }
     double a = 0.0;
     rnd::gauss_pair(rng, a, &pending);
     have = true;

@@ -7,14 +7,11 @@
 namespace bins::sim {
 
 CanGyroSensor::CanGyroSensor(const Params& p, SimCanBus::Port& port, hal::MonoNs t0_ns)
-    : p_(p), port_(port), model_(p.sim, p.program), t0_(t0_ns),
-      period_ns_(std::llround(p.executive.period_s * 1e9)) {
+    : p_(p), port_(port), model_(p.sim, p.program), t0_(t0_ns), period_ns_(std::llround(p.executive.period_s * 1e9)) {
   model_.start_run(p.sim.seed, 0);
 }
 
-hal::MonoNs CanGyroSensor::next_frame_ns() const {
-  return t0_ + static_cast<std::int64_t>(k_) * period_ns_;
-}
+hal::MonoNs CanGyroSensor::next_frame_ns() const { return t0_ + static_cast<std::int64_t>(k_) * period_ns_; }
 
 void CanGyroSensor::emit_due(hal::MonoNs now_ns) {
   while (next_frame_ns() <= now_ns) {

@@ -33,17 +33,14 @@ void GyroModel::start_run(std::uint64_t seed, std::uint32_t run) {
   rnd::seed_stream(rng_, seed, run, rnd::kSensor);
   const SimErrorModelParams& e = sim_.error_model;
   const bool tr = e.truncate_at_3sigma;
-  const double sa = e.misalignment_units == AngleUnits::kRadians
-                        ? e.misalignment_sigma_deg * kPi / 180.0
-                        : e.misalignment_sigma_deg;
+  const double sa =
+      e.misalignment_units == AngleUnits::kRadians ? e.misalignment_sigma_deg * kPi / 180.0 : e.misalignment_sigma_deg;
   Vec3 mu;
   for (int i = 0; i < 3; ++i) mu[i] = draw(rng_, e.scale_factor_sigma, tr);
   const double a_xy = draw(rng_, sa, tr), a_xz = draw(rng_, sa, tr), a_yx = draw(rng_, sa, tr);
   const double a_yz = draw(rng_, sa, tr), a_zx = draw(rng_, sa, tr), a_zy = draw(rng_, sa, tr);
   // eq. 3 sign pattern
-  h0_ << mu[0], a_xy, -a_xz,
-         -a_yx, mu[1], a_yz,
-         a_zx, -a_zy, mu[2];
+  h0_ << mu[0], a_xy, -a_xz, -a_yx, mu[1], a_yz, a_zx, -a_zy, mu[2];
   const double drift_sigma = e.random_drift_deg_per_sqrt_h / 60.0;  // deg/sqrt(h) -> deg/sqrt(s)
   for (int i = 0; i < 3; ++i) bias_dps_[i] = draw(rng_, e.bias_sigma_dps, tr);
   for (int i = 0; i < 3; ++i) drift_[i] = draw(rng_, drift_sigma, tr);
@@ -85,9 +82,7 @@ GyroTruthSample GyroModel::sample(double t_s) {
     t_drift = in_flight ? s.flight_time_s : t_s;
   } else if (e.drift_time_origin == DriftTimeOrigin::kStageStart) {
     const int st = program_.stage_at(s.flight_time_s);
-    t_drift = (in_flight && st >= 0)
-                  ? s.flight_time_s - program_.stages[static_cast<std::size_t>(st)].start_s
-                  : t_s;
+    t_drift = (in_flight && st >= 0) ? s.flight_time_s - program_.stages[static_cast<std::size_t>(st)].start_s : t_s;
   }
   t_drift = std::max(t_drift, kMinDriftTimeS);
 

@@ -56,9 +56,7 @@ hal::Status ReplayCanIface::receive(hal::CanFrame& out) {
   return hal::Status::kOk;
 }
 
-hal::Status ReplayCanIface::wait_readable(hal::MonoNs) {
-  return i_ < limit_ ? hal::Status::kOk : after_limit();
-}
+hal::Status ReplayCanIface::wait_readable(hal::MonoNs) { return i_ < limit_ ? hal::Status::kOk : after_limit(); }
 
 hal::Status ReplayCanIface::send(const hal::CanFrame& frame) {
   if (sent_this_tick_ == 0 && s_.overrun) clock_.advance(period_ns_ + 1);
@@ -97,10 +95,10 @@ struct LiveTick {
 
 struct Live {
   std::string iface;
-  std::vector<LiveTick> ticks;  // increasing n
+  std::vector<LiveTick> ticks;                                           // increasing n
   std::vector<std::pair<std::uint64_t, protocol::StartPayload>> starts;  // (tick, record)
-  std::vector<hal::CanFrame> rx;         // what the firmware read, logged times
-  std::vector<std::size_t> rx_index;     // their log indices
+  std::vector<hal::CanFrame> rx;                                         // what the firmware read, logged times
+  std::vector<std::size_t> rx_index;                                     // their log indices
 };
 
 bool is_rx(const hal::CanFrame& f, const CanParams& c) {
@@ -215,8 +213,8 @@ std::int64_t stream_base(const Live& L, ExactReplayReport& rep) {
 // counters are unwrapped record to record; a tick without a record reads
 // nothing (its successor's record covers its frames) and is refused when its
 // frames stop short of a BinsTick.
-std::vector<TickScript> build_scripts(const Live& L, std::uint64_t n_ticks, std::int64_t period_ns,
-                                      std::int64_t base, ExactReplayReport& rep) {
+std::vector<TickScript> build_scripts(const Live& L, std::uint64_t n_ticks, std::int64_t period_ns, std::int64_t base,
+                                      ExactReplayReport& rep) {
   std::vector<const LiveTick*> by_n(n_ticks + 2, nullptr);
   for (const LiveTick& t : L.ticks) by_n[t.n] = &t;
   auto pos = [&](std::uint64_t frames) {
@@ -256,7 +254,8 @@ std::vector<TickScript> build_scripts(const Live& L, std::uint64_t n_ticks, std:
     }
     F = Fn, SL = SLn, OV = OVn, last_rec = n;
   }
-  if (missing > 0) note(rep, fmt("%llu tick(s) without a record (publish refused or not logged): approximated", missing));
+  if (missing > 0)
+    note(rep, fmt("%llu tick(s) without a record (publish refused or not logged): approximated", missing));
   return out;
 }
 
@@ -288,7 +287,8 @@ void compare_tick(const LiveTick* live, const std::vector<hal::CanFrame>& sent, 
     }
   }
   for (const hal::CanFrame& f : sent) {
-    if (std::none_of(live->frames.begin(), live->frames.end(), [&](const hal::CanFrame& lf) { return lf.id == f.id; })) {
+    if (std::none_of(live->frames.begin(), live->frames.end(),
+                     [&](const hal::CanFrame& lf) { return lf.id == f.id; })) {
       ++r.frames_replay_only;
     }
   }
@@ -302,8 +302,8 @@ void compare_tick(const LiveTick* live, const std::vector<hal::CanFrame>& sent, 
 // the log holds: the replay reads frames bins-fw never saw. Seen when the
 // logged DroppedFrames runs ahead of the replay's (which counts only the
 // drops it reproduces, the input ring's).
-void check_dropped(const LiveTick* live, const std::vector<hal::CanFrame>& sent, std::uint32_t counters_id,
-                   bool& noted, ExactReplayReport& r) {
+void check_dropped(const LiveTick* live, const std::vector<hal::CanFrame>& sent, std::uint32_t counters_id, bool& noted,
+                   ExactReplayReport& r) {
   if (live == nullptr || noted) return;
   auto dropped = [&](const std::vector<hal::CanFrame>& fs, std::uint32_t& out) {
     for (const hal::CanFrame& f : fs) {
@@ -318,7 +318,8 @@ void check_dropped(const LiveTick* live, const std::vector<hal::CanFrame>& sent,
   std::uint32_t live_d = 0, rep_d = 0;
   if (dropped(live->frames, live_d) && dropped(sent, rep_d) && live_d > rep_d) {
     note(r, fmt("tick %llu: bins-fw's socket dropped %llu frame(s) the log holds (receive queue overflow): not "
-                "exact from there", live->n, live_d - rep_d));
+                "exact from there",
+                live->n, live_d - rep_d));
     noted = true;
   }
 }
@@ -379,7 +380,8 @@ protocol::CandumpRecord record_of(const hal::CanFrame& f, const std::string& ifa
 
 bool has_replay_records(const std::vector<CandumpRecord>& log, const CanParams& can) {
   protocol::StartPayload sp;
-  return std::any_of(log.begin(), log.end(), [&](const CandumpRecord& r) { return decode_start_frame(r.frame, can, sp); });
+  return std::any_of(log.begin(), log.end(),
+                     [&](const CandumpRecord& r) { return decode_start_frame(r.frame, can, sp); });
 }
 
 namespace {
@@ -393,18 +395,20 @@ struct Plan {
   ExecutiveParams ep{};
 };
 
-bool plan_replay(const std::vector<CandumpRecord>& log, const Params& params, const ExactReplayOptions& opt,
-                 Plan& plan, ExactReplayReport& rep) {
+bool plan_replay(const std::vector<CandumpRecord>& log, const Params& params, const ExactReplayOptions& opt, Plan& plan,
+                 ExactReplayReport& rep) {
   plan.live = read_live(log, params.can);
   const Live& L = plan.live;
   if (L.starts.empty() || L.ticks.empty()) {
-    rep.error = "no BinsStart/BinsTick records in the log (recorded before the firmware sent them, or candump "
-                "started after bins-fw)";
+    rep.error =
+        "no BinsStart/BinsTick records in the log (recorded before the firmware sent them, or candump "
+        "started after bins-fw)";
     return false;
   }
   const protocol::StartPayload& s0 = L.starts.front().second;
   if (!s0.exact) note(rep, "BinsStart: the firmware stamped frames with its clock (no kernel timestamps): not exact");
-  if (L.starts.size() > 1) note(rep, fmt("the receive time base stepped %llu time(s) (realtime clock steps)", L.starts.size() - 1));
+  if (L.starts.size() > 1)
+    note(rep, fmt("the receive time base stepped %llu time(s) (realtime clock steps)", L.starts.size() - 1));
   rep.start_ns = static_cast<std::int64_t>(s0.start_us) * 1000;
   rep.live_ticks = L.ticks.back().n;
   rep.rx_frames = L.rx.size();

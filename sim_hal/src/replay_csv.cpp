@@ -61,23 +61,19 @@ CsvReadResult read_gyro_csv(const char* data, std::size_t size) {
       }
       for (std::size_t k = 0; k < kCols.size(); ++k) {
         if (col[k] < 0) {
-          return fail("missing column '" + std::string(kCols[k]) +
-                      "' (header must contain t_s,gx_dps,gy_dps,gz_dps)");
+          return fail("missing column '" + std::string(kCols[k]) + "' (header must contain t_s,gx_dps,gy_dps,gz_dps)");
         }
       }
       continue;
     }
-    if (n != ncols) {
-      return fail("expected " + std::to_string(ncols) + " fields, found " + std::to_string(n));
-    }
+    if (n != ncols) { return fail("expected " + std::to_string(ncols) + " fields, found " + std::to_string(n)); }
     std::array<double, 4> v{};
     for (std::size_t k = 0; k < kCols.size(); ++k) {
       const std::string_view s = f[static_cast<std::size_t>(col[k])];
       double x = 0;
       const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
       if (ec != std::errc() || p != s.data() + s.size() || s.empty()) {
-        return fail("column '" + std::string(kCols[k]) + "': '" + std::string(s.substr(0, 40)) +
-                    "' is not a number");
+        return fail("column '" + std::string(kCols[k]) + "': '" + std::string(s.substr(0, 40)) + "' is not a number");
       }
       if (!std::isfinite(x)) return fail("column '" + std::string(kCols[k]) + "': non-finite value");
       v[k] = x;

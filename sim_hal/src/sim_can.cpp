@@ -54,9 +54,7 @@ hal::Status SimCanBus::Port::wait_readable(hal::MonoNs until_ns) {
   return count_ > 0 ? hal::Status::kOk : hal::Status::kEmpty;
 }
 
-hal::Status SimCanBus::Port::send(const hal::CanFrame& frame) {
-  return send_stamped(frame, bus_->clock_.now());
-}
+hal::Status SimCanBus::Port::send(const hal::CanFrame& frame) { return send_stamped(frame, bus_->clock_.now()); }
 
 hal::Status SimCanBus::Port::send_stamped(const hal::CanFrame& frame, hal::MonoNs t_ns) {
   if (frame.dlc > 8) return hal::Status::kInvalid;

@@ -13,8 +13,7 @@ static_assert(sizeof(hal_linux::Debouncer) <= 128, "impl buffer too small");
 
 SimDiscrete::Impl& SimDiscrete::impl() { return *std::launder(reinterpret_cast<Impl*>(impl_)); }
 
-SimDiscrete::SimDiscrete(hal::Clock& clock, double debounce_ms, bool active_low, bool initial_raw)
-    : clock_(clock) {
+SimDiscrete::SimDiscrete(hal::Clock& clock, double debounce_ms, bool active_low, bool initial_raw) : clock_(clock) {
   Impl* p = new (impl_) Impl{};
   p->deb.configure(static_cast<std::int64_t>(debounce_ms * 1e6), active_low);
   p->deb.reset(initial_raw, clock.now());

@@ -2,8 +2,7 @@
 
 namespace bins::sim {
 
-SimGyroInput::SimGyroInput(hal::Clock& clock, GyroModel& model, std::int64_t period_ns,
-                           const SimFaults& faults)
+SimGyroInput::SimGyroInput(hal::Clock& clock, GyroModel& model, std::int64_t period_ns, const SimFaults& faults)
     : clock_(clock), model_(model), period_ns_(period_ns), faults_(faults) {}
 
 void SimGyroInput::start_run(std::uint64_t seed, std::uint32_t run) {

@@ -32,8 +32,12 @@ ExecutiveParams sim_executive_params(const Params& p) {
 }
 
 DirectRig::DirectRig(const Params& p, FilterKind kind, const SimFaults& faults, hal::UtcNs utc_at_start_ns)
-    : p_(p), kind_(kind), clock_(0, utc_at_start_ns), model_(p_.sim, p_.program),
-      gyro_(clock_, model_, period_of(p_), faults), bank_(p_) {}
+    : p_(p),
+      kind_(kind),
+      clock_(0, utc_at_start_ns),
+      model_(p_.sim, p_.program),
+      gyro_(clock_, model_, period_of(p_), faults),
+      bank_(p_) {}
 
 ExecStatus DirectRig::start(std::uint64_t seed, std::uint32_t run, hal::EstimateOutput& out, const RigExtras& x) {
   gyro_.start_run(seed, run);
@@ -42,9 +46,17 @@ ExecStatus DirectRig::start(std::uint64_t seed, std::uint32_t run, hal::Estimate
 }
 
 CanRig::CanRig(const Params& p, FilterKind kind, hal::UtcNs utc_at_start_ns)
-    : p_(p), kind_(kind), clock_(0, utc_at_start_ns), bus_(clock_), sensor_(bus_.port(0)),
-      fw_port_(bus_.port(1)), gyro_(fw_port_, p_.can), out_(fw_port_, p_.can), bank_(p_),
-      model_(p_.sim, p_.program), period_ns_(period_of(p_)) {
+    : p_(p),
+      kind_(kind),
+      clock_(0, utc_at_start_ns),
+      bus_(clock_),
+      sensor_(bus_.port(0)),
+      fw_port_(bus_.port(1)),
+      gyro_(fw_port_, p_.can),
+      out_(fw_port_, p_.can),
+      bank_(p_),
+      model_(p_.sim, p_.program),
+      period_ns_(period_of(p_)) {
   bus_.set_source(this);
 }
 

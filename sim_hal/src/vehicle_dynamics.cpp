@@ -149,7 +149,11 @@ Vec3 ProgrammePart::rate_dps(double t) const {
 
 void ModesPart::start(const Timeline& tl, std::mt19937_64& rng) {
   tl_ = &tl;
-  const struct { Kind kind; int axis; Range f, rms, zeta; } spec[kNum] = {
+  const struct {
+    Kind kind;
+    int axis;
+    Range f, rms, zeta;
+  } spec[kNum] = {
       {kControl, 0, dyn::kControlHz, dyn::kControlRmsDps, dyn::kControlZeta},
       {kControl, 1, dyn::kControlHz, dyn::kControlRmsDps, dyn::kControlZeta},
       {kControl, 2, dyn::kControlHz, dyn::kControlRmsDps, dyn::kControlZeta},
@@ -284,8 +288,7 @@ Vec3 EventsPart::rate_dps(double t) const {
 
 // ---------------------------------------------------------------- composite
 
-VehicleDynamics::VehicleDynamics(const SimDynamicsParams& d, const FlightProgram& program)
-    : d_(d), program_(program) {}
+VehicleDynamics::VehicleDynamics(const SimDynamicsParams& d, const FlightProgram& program) : d_(d), program_(program) {}
 
 bool VehicleDynamics::has_modes() const {
   return d_.model == DynamicsModel::kOscillation || d_.model == DynamicsModel::kCombined;

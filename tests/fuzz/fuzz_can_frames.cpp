@@ -102,7 +102,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto& gc = in.counters();
   check(bus.exhausted());  // bounded polls still drain the whole input
   check(gc.frames_received == bus.read());
-  check(gc.samples_ok + gc.bad_crc + gc.bad_length + gc.unknown_id + gc.bus_errors +
-            in.command_counters().rejected <= gc.frames_received);
+  check(gc.samples_ok + gc.bad_crc + gc.bad_length + gc.unknown_id + gc.bus_errors + in.command_counters().rejected <=
+        gc.frames_received);
   return 0;
 }

@@ -66,8 +66,7 @@ int main(int argc, char** argv) {
   bool ok = true;
   for (auto kind : {bins::FilterKind::kPaper, bins::FilterKind::kFlight}) {
     const std::size_t hwm = measure(kind, ticks);
-    std::printf("stack_hwm filter=%s bytes=%zu of=%zu ticks=%ld\n", bins::to_string(kind), hwm, kStackBytes,
-                ticks);
+    std::printf("stack_hwm filter=%s bytes=%zu of=%zu ticks=%ld\n", bins::to_string(kind), hwm, kStackBytes, ticks);
     // glibc puts the thread descriptor/TLS at the top of a user stack, so a
     // working measurement is never 0; it must stay under the limit.
     if (hwm == 0 || hwm > limit) ok = false;

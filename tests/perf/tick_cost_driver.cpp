@@ -46,7 +46,9 @@ int main(int argc, char** argv) {
   if (!nominal)
     std::fprintf(stderr, "received=%llu rejected=%llu (inv %llu gate %llu seq %llu) silent=%llu slips=%llu\n",
                  static_cast<unsigned long long>(c.samples_received),
-                 static_cast<unsigned long long>(c.rejected_total()), static_cast<unsigned long long>(c.rejected_invalid), static_cast<unsigned long long>(c.rejected_gate), static_cast<unsigned long long>(c.rejected_sequence),
-                 static_cast<unsigned long long>(c.silent_ticks), static_cast<unsigned long long>(c.slips));
+                 static_cast<unsigned long long>(c.rejected_total()),
+                 static_cast<unsigned long long>(c.rejected_invalid), static_cast<unsigned long long>(c.rejected_gate),
+                 static_cast<unsigned long long>(c.rejected_sequence), static_cast<unsigned long long>(c.silent_ticks),
+                 static_cast<unsigned long long>(c.slips));
   return nominal ? 0 : 1;
 }

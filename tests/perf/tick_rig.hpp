@@ -36,7 +36,11 @@ inline constexpr double kEpochUnixS = 1797206400.0;  // 2026-12-14T00:00:00Z
 
 inline std::string walker_tles() {
   visibility::WalkerParams w;
-  w.total = 24; w.planes = 3; w.phasing = 1; w.altitude_km = 1414.0; w.inclination_deg = 52.0;
+  w.total = 24;
+  w.planes = 3;
+  w.phasing = 1;
+  w.altitude_km = 1414.0;
+  w.inclination_deg = 52.0;
   w.epoch_unix_s = kEpochUnixS - 600.0;
   std::vector<visibility::Tle> tl(visibility::kMaxSatellites);
   if (visibility::walker_delta(w, tl.data(), tl.size()) != visibility::WalkerError::kOk) return {};
@@ -56,8 +60,10 @@ class TickRig {
     vp.enabled = true;
     vp.tle_files = {"mem:walker"};
     vp.stations = {{"EQ", 0.0, -40.0, 0.0, 5.0}, {"NORTH", 78.2, 15.4, 100.0, 10.0}};
-    vp.flags = {{"WALKER-001-001", "EQ", 3}, {"WALKER-002-003", "EQ", 3},
-                {"WALKER-003-005", "NORTH", 7}, {"WALKER-001-002", "NORTH", 31}};
+    vp.flags = {{"WALKER-001-001", "EQ", 3},
+                {"WALKER-002-003", "EQ", 3},
+                {"WALKER-003-005", "NORTH", 7},
+                {"WALKER-001-002", "NORTH", 31}};
     flags_ = std::make_unique<visibility::VisibilityFlagSource>();
     const auto rep = flags_->init(vp, {walker_tles()}, rig_.clock().utc_now());
     ok_ = rep.ok && rig_.bank().ok();

@@ -102,12 +102,22 @@ class ScriptedDiscretes final : public hal::DiscreteIo {
 class MeanFilter final : public RateFilter {
  public:
   FilterKind kind() const override { return FilterKind::kPaper; }
-  void reset() override { n_ = 0; x_.setZero(); ++resets; }
-  void on_liftoff(double t_s) override { liftoff_t_s = t_s; reset(); }
+  void reset() override {
+    n_ = 0;
+    x_.setZero();
+    ++resets;
+  }
+  void on_liftoff(double t_s) override {
+    liftoff_t_s = t_s;
+    reset();
+  }
   StepResult step(const FilterInput& in) override {
     ++c_.steps;
     last_in = in;
-    if (!in.has_measurement) { ++predicts; return StepResult::kPredictOnly; }
+    if (!in.has_measurement) {
+      ++predicts;
+      return StepResult::kPredictOnly;
+    }
     if (n_ > 0 && (in.z_dps - x_).cwiseAbs().maxCoeff() > gate_dps) {
       ++c_.rejected_gate;
       return StepResult::kRejectedGate;

@@ -7,12 +7,12 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
-#include <map>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -42,9 +42,14 @@ std::string iso(double t) {
 std::string json_escape(const char* s) {
   std::string o;
   for (; *s; ++s) {
-    if (*s == '"' || *s == '\\') { o += '\\'; o += *s; }
-    else if (static_cast<unsigned char>(*s) < 0x20) { char b[8]; std::snprintf(b, sizeof b, "\\u%04x", *s); o += b; }
-    else o += *s;
+    if (*s == '"' || *s == '\\') {
+      o += '\\';
+      o += *s;
+    } else if (static_cast<unsigned char>(*s) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", *s);
+      o += b;
+    } else o += *s;
   }
   return o;
 }
@@ -54,7 +59,10 @@ bool parse_station(const std::string& spec, double mask, bv::Station& st, std::s
   std::stringstream ss(spec);
   std::string x;
   while (std::getline(ss, x, ',')) f.push_back(x);
-  if (f.size() != 4) { err = "--station '" + spec + "': expected NAME,LAT_DEG,LON_DEG,ALT_M"; return false; }
+  if (f.size() != 4) {
+    err = "--station '" + spec + "': expected NAME,LAT_DEG,LON_DEG,ALT_M";
+    return false;
+  }
   double v[3];
   for (int i = 0; i < 3; ++i) {
     try {
@@ -67,7 +75,10 @@ bool parse_station(const std::string& spec, double mask, bv::Station& st, std::s
     }
   }
   const bv::StationError e = bv::make_station(f[0].c_str(), v[0], v[1], v[2], mask, st);
-  if (e != bv::StationError::kOk) { err = "--station '" + spec + "': " + bv::to_string(e); return false; }
+  if (e != bv::StationError::kOk) {
+    err = "--station '" + spec + "': " + bv::to_string(e);
+    return false;
+  }
   return true;
 }
 
@@ -77,8 +88,8 @@ bv::WindowList g_windows;
 bv::Scheduler g_sched;
 bv::Tle g_tles[bv::kMaxSatellites];
 
-int run_walker(unsigned total, unsigned planes, unsigned phasing, double alt, double inc,
-               const std::string& epoch, const std::string& out) {
+int run_walker(unsigned total, unsigned planes, unsigned phasing, double alt, double inc, const std::string& epoch,
+               const std::string& out) {
   bv::WalkerParams p;
   p.total = total;
   p.planes = planes;
@@ -101,7 +112,6 @@ int run_walker(unsigned total, unsigned planes, unsigned phasing, double alt, do
   return 0;
 }
 
-
 // A (satellite, station) pair the config maps onto flag bits.
 struct Mapping {
   std::string sat, station;
@@ -118,14 +128,23 @@ struct Inputs {
 bool from_config(const std::string& path, Inputs& in, std::string& err) {
   bins::Params params;
   const bins::ConfigResult r = bins::load_config_file(path, params);
-  if (!r.ok) { err = r.error; return false; }
+  if (!r.ok) {
+    err = r.error;
+    return false;
+  }
   const auto& v = params.visibility;
-  if (v.stations.empty()) { err = path + ": no [[visibility.station]]"; return false; }
+  if (v.stations.empty()) {
+    err = path + ": no [[visibility.station]]";
+    return false;
+  }
   in.tles.insert(in.tles.begin(), v.tle_files.begin(), v.tle_files.end());
   for (const auto& s : v.stations) {
     bv::Station st;
     const bv::StationError e = bv::make_station(s.name.c_str(), s.lat_deg, s.lon_deg, s.alt_m, s.mask_deg, st);
-    if (e != bv::StationError::kOk) { err = path + ": station '" + s.name + "': " + bv::to_string(e); return false; }
+    if (e != bv::StationError::kOk) {
+      err = path + ": station '" + s.name + "': " + bv::to_string(e);
+      return false;
+    }
     in.stations.push_back(st);
   }
   for (const auto& f : v.flags) in.flags.push_back({f.satellite, f.station, f.bit});
@@ -135,7 +154,10 @@ bool from_config(const std::string& path, Inputs& in, std::string& err) {
 bool load_tles(const std::vector<std::string>& files, std::string& err) {
   for (const std::string& path : files) {
     std::ifstream f(path, std::ios::binary);
-    if (!f) { err = "cannot read TLE file '" + path + "'"; return false; }
+    if (!f) {
+      err = "cannot read TLE file '" + path + "'";
+      return false;
+    }
     std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
     std::size_t n = 0;
     const std::size_t room = bv::kMaxSatellites - g_con.size();
@@ -148,12 +170,21 @@ bool load_tles(const std::vector<std::string>& files, std::string& err) {
       err = m.str();
       return false;
     }
-    if (n == 0) { err = "'" + path + "' holds no TLE"; return false; }
+    if (n == 0) {
+      err = "'" + path + "' holds no TLE";
+      return false;
+    }
     for (std::size_t i = 0; i < n; ++i) {
       bv::Sgp4Error se{};
       const bv::AddStatus a = g_con.add(g_tles[i], se);
-      if (a == bv::AddStatus::kDuplicateName) { err = path + ": duplicate satellite name '" + g_tles[i].name + "'"; return false; }
-      if (a == bv::AddStatus::kFull) { err = "more than 256 satellites"; return false; }
+      if (a == bv::AddStatus::kDuplicateName) {
+        err = path + ": duplicate satellite name '" + g_tles[i].name + "'";
+        return false;
+      }
+      if (a == bv::AddStatus::kFull) {
+        err = "more than 256 satellites";
+        return false;
+      }
       if (a == bv::AddStatus::kSgp4) {
         err = path + ": satellite '" + g_tles[i].name + "': SGP4 rejects the elements at epoch: " + bv::to_string(se);
         return false;
@@ -227,7 +258,8 @@ int write_png(const std::string& out, double t0, double t1, const std::vector<bv
     const std::size_t comma = profile.rfind(',');
     const std::string sat = profile.substr(0, comma), stn = comma == std::string::npos ? "" : profile.substr(comma + 1);
     for (std::size_t r = 0; r < in.rows.size(); ++r)
-      if (sat == g_con.sat(in.rows[r].sat).tle.name && stn == st[in.rows[r].station].name) in.profile_row = static_cast<int>(r);
+      if (sat == g_con.sat(in.rows[r].sat).tle.name && stn == st[in.rows[r].station].name)
+        in.profile_row = static_cast<int>(r);
     if (in.profile_row < 0) return fail("--elevation '" + profile + "': no such drawn pair (SATELLITE,STATION)");
   }
   const std::string e = bv::tools::write_timeline_png(in, out);
@@ -242,7 +274,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> tles, stations;
   double mask = 0.0, duration_h = 0.0;
   std::string start, method = "fast", format = "json", out, config, profile;
-  app.add_option("--config", config, "firmware TOML: its [visibility] TLE files, stations (and masks) and flag mapping");
+  app.add_option("--config", config,
+                 "firmware TOML: its [visibility] TLE files, stations (and masks) and flag mapping");
   app.add_option("--tle", tles, "TLE file (two- or three-line), repeatable");
   app.add_option("--station", stations, "NAME,LAT_DEG,LON_DEG,ALT_M (WGS-84), repeatable");
   app.add_option("--min-elevation", mask, "elevation mask of the --station stations, deg [-5, 89]");
@@ -271,9 +304,7 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  } catch (const CLI::ParseError& e) { return app.exit(e); }
   if (walker->parsed()) return run_walker(total, planes, phasing, alt, inc, epoch, export_tle);
 
   Inputs in;
@@ -285,13 +316,13 @@ int main(int argc, char** argv) {
   if (start.empty()) return fail("--start is required");
   if (!stations.empty() && app.count("--min-elevation") == 0) return fail("--min-elevation is required");
   if (app.count("--duration-h") == 0) return fail("--duration-h is required");
-  if (!(duration_h > 0.0) || duration_h > bv::kMaxSpanS / 3600.0)
-    return fail("--duration-h must be in (0, 744] hours");
+  if (!(duration_h > 0.0) || duration_h > bv::kMaxSpanS / 3600.0) return fail("--duration-h must be in (0, 744] hours");
   if (format == "png" && out.empty()) return fail("--format png needs --out FILE.png");
   double t0 = 0;
   if (start == "now") t0 = static_cast<double>(std::time(nullptr));
   else if (!bv::parse_iso8601(start.c_str(), t0))
-    return fail("--start '" + start + "': expected ISO 8601 UTC, e.g. 2026-12-14T00:00:00Z (years 1957..2056), or 'now'");
+    return fail("--start '" + start +
+                "': expected ISO 8601 UTC, e.g. 2026-12-14T00:00:00Z (years 1957..2056), or 'now'");
   const double t1 = t0 + duration_h * 3600.0;
 
   for (const std::string& spec : stations) {
@@ -331,8 +362,8 @@ int main(int argc, char** argv) {
     const auto& k = g_sched.counters();
     std::cerr << "propagations " << k.propagations << " plane_evaluations " << k.plane_evaluations
               << " root_refinements " << k.root_refinements << " max_refinements " << k.max_refinements
-              << " margin_violations " << k.margin_violations << " windows " << g_windows.size()
-              << " wall_s " << wall << " cpu_s " << cpu << "\n";
+              << " margin_violations " << k.margin_violations << " windows " << g_windows.size() << " wall_s " << wall
+              << " cpu_s " << cpu << "\n";
   }
   const auto mapped = resolve(in);
   if (!mapped.empty() && !all_pairs) keep_mapped(mapped);
@@ -353,16 +384,16 @@ int main(int argc, char** argv) {
   char buf[512];
   if (format == "json") {
     o << "{\"schema\": \"bins-visibility/1\", \"start\": \"" << iso(t0) << "\", \"stop\": \"" << iso(t1)
-      << "\", \"method\": \"" << method << "\", \"propagations\": " << c.propagations
-      << ", \"wall_time_s\": " << wall << ", \"cpu_time_s\": " << cpu << ", \"windows\": [";
+      << "\", \"method\": \"" << method << "\", \"propagations\": " << c.propagations << ", \"wall_time_s\": " << wall
+      << ", \"cpu_time_s\": " << cpu << ", \"windows\": [";
     for (std::size_t i = 0; i < g_windows.size(); ++i) {
       const bv::Window& w = g_windows[i];
       std::snprintf(buf, sizeof buf,
                     "%s\n {\"sat\": \"%s\", \"station\": \"%s\", \"aos\": \"%s\", \"los\": \"%s\", "
                     "\"max_el_deg\": %.4f, \"max_el_time\": \"%s\", \"aos_clipped\": %s, \"los_clipped\": %s}",
-                    i ? "," : "", json_escape(g_con.sat(w.sat).tle.name).c_str(), json_escape(st[w.station].name).c_str(),
-                    iso(w.aos_s).c_str(), iso(w.los_s).c_str(), w.max_el_deg, iso(w.max_el_time_s).c_str(),
-                    w.aos_clipped ? "true" : "false", w.los_clipped ? "true" : "false");
+                    i ? "," : "", json_escape(g_con.sat(w.sat).tle.name).c_str(),
+                    json_escape(st[w.station].name).c_str(), iso(w.aos_s).c_str(), iso(w.los_s).c_str(), w.max_el_deg,
+                    iso(w.max_el_time_s).c_str(), w.aos_clipped ? "true" : "false", w.los_clipped ? "true" : "false");
       o << buf;
     }
     o << "]}\n";

@@ -16,18 +16,29 @@ namespace bins::visibility::tools {
 
 namespace {
 
-const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
-                                "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22"};
+const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
+                                "#17becf", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22"};
 constexpr int kColourCount = 10;
 
 // Axis tics for a span: step (s) and strftime format.
 void time_tics(double span_s, double& step_s, const char*& fmt) {
   const double h = span_s / 3600.0;
-  if (h <= 6) { step_s = 1800; fmt = "%H:%M"; }
-  else if (h <= 36) { step_s = 7200; fmt = "%H:%M"; }
-  else if (h <= 96) { step_s = 6 * 3600.0; fmt = "%d %b\\n%H:%M"; }
-  else if (h <= 240) { step_s = 12 * 3600.0; fmt = "%d %b\\n%H:%M"; }
-  else { step_s = 86400.0; fmt = "%d %b"; }
+  if (h <= 6) {
+    step_s = 1800;
+    fmt = "%H:%M";
+  } else if (h <= 36) {
+    step_s = 7200;
+    fmt = "%H:%M";
+  } else if (h <= 96) {
+    step_s = 6 * 3600.0;
+    fmt = "%d %b\\n%H:%M";
+  } else if (h <= 240) {
+    step_s = 12 * 3600.0;
+    fmt = "%d %b\\n%H:%M";
+  } else {
+    step_s = 86400.0;
+    fmt = "%d %b";
+  }
 }
 
 std::string quote(const std::string& s) {  // gnuplot single-quoted string
@@ -40,8 +51,10 @@ std::string dq(const std::string& s) {  // gnuplot double-quoted string; '\n' ke
   std::string o = "\"";
   for (char c : s) {
     if (c == '\n') o += "\\n";
-    else if (c == '"' || c == '\\') { o += '\\'; o += c; }
-    else o += c;
+    else if (c == '"' || c == '\\') {
+      o += '\\';
+      o += c;
+    } else o += c;
   }
   return o + "\"";
 }
@@ -77,7 +90,11 @@ void windows_block(std::ostream& g, const TimelineInput& in, double min_width_s)
       const Window& w = (*in.windows)[i];
       if (w.sat != in.rows[r].sat || w.station != in.rows[r].station) continue;
       double a = w.aos_s, z = w.los_s;
-      if (z - a < min_width_s) { const double c = 0.5 * (a + z); a = c - 0.5 * min_width_s; z = c + 0.5 * min_width_s; }
+      if (z - a < min_width_s) {
+        const double c = 0.5 * (a + z);
+        a = c - 0.5 * min_width_s;
+        z = c + 0.5 * min_width_s;
+      }
       std::snprintf(b, sizeof b, "%.3f %.3f %zu %d\n", a, z, r, static_cast<int>(w.station % kColourCount) + 1);
       g << b;
     }
@@ -99,7 +116,10 @@ void profile_blocks(std::ostream& g, const TimelineInput& in) {
     const double t = in.start_s + static_cast<double>(k) * dt;
     const double e = elevation_deg(s, st, t);
     if (std::isnan(e)) g << "\n";  // a gap between passes
-    else { std::snprintf(b, sizeof b, "%.3f %.4f\n", t, e); g << b; }
+    else {
+      std::snprintf(b, sizeof b, "%.3f %.4f\n", t, e);
+      g << b;
+    }
   }
   g << "EOD\n$peak << EOD\n";
   for (std::size_t i = 0; i < in.windows->size(); ++i) {
@@ -114,13 +134,16 @@ void profile_blocks(std::ostream& g, const TimelineInput& in) {
 void row_tics(std::ostream& g, const TimelineInput& in) {
   g << "set ytics (";
   for (std::size_t r = 0; r < in.rows.size(); ++r)
-    g << (r ? ", " : "") << quote(std::string(in.con->sat(in.rows[r].sat).tle.name) + " @ " +
-                                  (*in.stations)[in.rows[r].station].name)
+    g << (r ? ", " : "")
+      << quote(std::string(in.con->sat(in.rows[r].sat).tle.name) + " @ " + (*in.stations)[in.rows[r].station].name)
       << " " << r;
   g << ") font ',9'\n";
   bool any = false;
   for (const TimelineRow& r : in.rows) any = any || !r.bits.empty();
-  if (!any) { g << "unset y2tics\n"; return; }
+  if (!any) {
+    g << "unset y2tics\n";
+    return;
+  }
   g << "set y2tics (";
   bool first = true;
   for (std::size_t r = 0; r < in.rows.size(); ++r) {
@@ -136,7 +159,7 @@ std::string script(const TimelineInput& in, const std::string& png) {
   const int width = 1600;
   const int row_px = in.rows.size() > 40 ? 16 : 24;
   const bool two_line = span > 36 * 3600.0;  // date and time tic labels
-  const int axis_px = two_line ? 75 : 55;   // tic labels + "UTC" under a panel
+  const int axis_px = two_line ? 75 : 55;    // tic labels + "UTC" under a panel
   const int timeline_px = static_cast<int>(in.rows.size()) * row_px + 120 + axis_px;
   const int profile_px = in.profile_row >= 0 ? 320 + axis_px : 0;
   const int height = timeline_px + profile_px;

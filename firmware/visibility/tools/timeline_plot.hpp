@@ -23,7 +23,7 @@ struct TimelineInput {
   const Constellation* con = nullptr;
   const std::vector<Station>* stations = nullptr;
   const WindowList* windows = nullptr;
-  std::vector<TimelineRow> rows;  // top to bottom
+  std::vector<TimelineRow> rows;   // top to bottom
   std::size_t rows_not_drawn = 0;  // pairs left out (row limit), named in the title
   int profile_row = -1;            // index into rows: elevation panel, or -1
   std::string subtitle;            // method, counts

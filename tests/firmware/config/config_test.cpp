@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <toml++/toml.h>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -10,7 +11,6 @@
 #include <set>
 #include <sstream>
 #include <string>
-#include <toml++/toml.h>
 #include <vector>
 
 #include "bins/visibility/flag_source.hpp"
@@ -79,8 +79,10 @@ TEST(Config, ShippedDefaultFileHasEveryKeyAtItsBuiltInDefault) {
   for (const std::string& k : looked_up) loader_keys.insert(std::regex_replace(k, index, ""));
   for (const std::string& k : loader_keys)
     EXPECT_TRUE(in_file.count(k) == 1 || kAbsentByDefault.count(k) == 1) << k << ": accepted, not in default.toml";
-  for (const auto& [k, why] : kAbsentByDefault) EXPECT_EQ(loader_keys.count(k), 1u) << k << ": no longer a key (" << why << ")";
-  for (const auto& [k, why] : kShippedExample) EXPECT_EQ(in_file.count(k), 1u) << k << ": no longer in the file (" << why << ")";
+  for (const auto& [k, why] : kAbsentByDefault)
+    EXPECT_EQ(loader_keys.count(k), 1u) << k << ": no longer a key (" << why << ")";
+  for (const auto& [k, why] : kShippedExample)
+    EXPECT_EQ(in_file.count(k), 1u) << k << ": no longer in the file (" << why << ")";
 
   const Params d;
   p.visibility.enabled = d.visibility.enabled;  // the kShippedExample keys
@@ -161,7 +163,8 @@ initial_variance_dps2 = 0.001
 initial_rate_dps = [0.1, 0.2, -0.59]
 measurement_matrix = "calibrated"
 restart_at_stage = true
-)", p);
+)",
+                        p);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(p.filter.kind, FilterKind::kPaper);
   EXPECT_EQ(p.filter.paper.measurement_matrix, MeasurementMatrix::kCalibrated);
@@ -245,7 +248,8 @@ rate_dps = [0.0, 0.0, -1.0]
 [[program.stage]]
 start_s = 20.0
 rate_dps = [0.5, 0.0, 0.0]
-)", p);
+)",
+                        p);
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(p.program.num_stages, 2u);
   EXPECT_DOUBLE_EQ(p.program.nominal_rate_dps(25.0).x(), 0.5);
@@ -254,10 +258,10 @@ rate_dps = [0.5, 0.0, 0.0]
 
 TEST(Config, ProgramErrors) {
   const char* cases[] = {
-      "[program]\nend_s = 10.0\n",  // no stages
+      "[program]\nend_s = 10.0\n",                                                        // no stages
       "[program]\nend_s = 10.0\n[[program.stage]]\nstart_s = 1.0\nrate_dps = [0,0,0]\n",  // not at 0
       "[program]\nend_s = 10.0\n[[program.stage]]\nstart_s = 0.0\n[[program.stage]]\nstart_s = 0.0\n",
-      "[program]\n[[program.stage]]\nstart_s = 0.0\n",  // no end
+      "[program]\n[[program.stage]]\nstart_s = 0.0\n",                     // no end
       "[program]\nend_s = 10.0\n[[program.stage]]\nrate_dps = [0,0,0]\n",  // no start
   };
   for (const char* c : cases) {

@@ -43,7 +43,7 @@ TEST(DurationHistogram, OverflowGivesTheMaxAndIsCounted) {
   h.add(50'000);
   h.add(70'000);
   EXPECT_EQ(h.overflow(), 2U);
-  EXPECT_EQ(h.quantile_ns(0.5), 1000);  // upper edge of the bin of 500
+  EXPECT_EQ(h.quantile_ns(0.5), 1000);     // upper edge of the bin of 500
   EXPECT_EQ(h.quantile_ns(0.99), 70'000);  // the 99th sample is in the overflow
   EXPECT_EQ(h.max_ns(), 70'000);
 }

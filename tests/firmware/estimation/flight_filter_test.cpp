@@ -58,7 +58,7 @@ TEST(FlightFilter, PadAlignmentEstimatesTheTurnOnBias) {
   EXPECT_TRUE(r.f.aligned());
   for (int i = 0; i < 3; ++i) {
     EXPECT_LT(std::abs(r.f.axis_state(i)[kStateBias] - r.bias[i]), 4.0 * 0.2 / std::sqrt(pad_samples() - 1.0));
-    EXPECT_EQ(r.f.rate_dps()[i], 0.0);   // still: the rate is known on the pad
+    EXPECT_EQ(r.f.rate_dps()[i], 0.0);  // still: the rate is known on the pad
     EXPECT_EQ(r.sigma()[i], 0.0);
   }
 }
@@ -72,13 +72,12 @@ TEST(FlightFilter, FollowsTheProgrammeAndItsStepsWithoutLag) {
     // than the step left), the error within the sigma the step's doubt gives.
     for (double ev : {0.0, 110.0, 354.0}) {
       if (tf >= ev && tf < ev + kT) {
-        const Vec3 step = r.program.nominal_rate_dps(ev) - (ev > 0.0 ? r.program.nominal_rate_dps(ev - 1.0) : Vec3::Zero());
+        const Vec3 step =
+            r.program.nominal_rate_dps(ev) - (ev > 0.0 ? r.program.nominal_rate_dps(ev - 1.0) : Vec3::Zero());
         for (int i = 0; i < 3; ++i) {
           const double err = std::abs(r.f.rate_dps()[i] - r.truth[i]);
           EXPECT_LT(err, 3.0 * r.sigma()[i]) << tf << " axis " << i;
-          if (step[i] != 0.0) {
-            EXPECT_LT(err, 0.25 * std::abs(step[i])) << tf << " axis " << i;
-          }
+          if (step[i] != 0.0) { EXPECT_LT(err, 0.25 * std::abs(step[i])) << tf << " axis " << i; }
         }
       }
       if (tf >= ev + 2.0 && tf < ev + 2.0 + kT) {
@@ -255,7 +254,8 @@ TEST(FlightFilter, EveryRangeInTheParameterTableIsEnforced) {
       FlightFilterParams p;
       p.*(s.field) = v;
       FlightFilter f;
-      EXPECT_NE(f.configure(p, FlightProgram::paper2012(), GyroCalibration{}), FilterConfigStatus::kOk) << s.key << " = " << v;
+      EXPECT_NE(f.configure(p, FlightProgram::paper2012(), GyroCalibration{}), FilterConfigStatus::kOk)
+          << s.key << " = " << v;
     }
   }
 }

@@ -145,7 +145,8 @@ Result run(const Params& p, std::uint64_t seed, std::uint32_t runs, unsigned job
     if (mb.rms_dps < res.grid[best].rms_dps) best = j;
   }
   res.best = res.grid[best];
-  for (int a = 0; a < 3; ++a) res.rms_axis_dps[static_cast<std::size_t>(a)] = std::sqrt(tot[best][a] / static_cast<double>(n));
+  for (int a = 0; a < 3; ++a)
+    res.rms_axis_dps[static_cast<std::size_t>(a)] = std::sqrt(tot[best][a] / static_cast<double>(n));
   // Pass 2: the chosen member's error distribution.
   std::vector<sim::AbsErrorHistogram> hist(jobs);
   const std::vector<Combo> one = {all[best]};

@@ -34,7 +34,7 @@ struct Result {
   std::array<double, 3> rms_axis_dps{};
   double p99_abs_error_dps = 0.0;
   double max_abs_error_dps = 0.0;
-  std::vector<Member> grid;   // every member's RMS
+  std::vector<Member> grid;  // every member's RMS
 };
 
 // The grids (tests: the members are what the report says they are).

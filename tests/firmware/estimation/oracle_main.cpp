@@ -19,8 +19,7 @@ int main(int argc, char** argv) {
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   app.add_option("--dynamics", dynamics, "truth vehicle motion (bins-sim --dynamics)")
       ->check(CLI::IsMember(std::vector<std::string>(kDynamicsModelNames.begin(), kDynamicsModelNames.end())));
-  app.add_option("--config", config_path, "TOML config (the sensor model and the programme)")
-      ->check(CLI::ExistingFile);
+  app.add_option("--config", config_path, "TOML config (the sensor model and the programme)")->check(CLI::ExistingFile);
   app.add_option("--runs", runs, "runs (the same seeds as bins-sim's)")->check(CLI::Range(1u, 100000u));
   app.add_option("--seed", seed, "base seed");
   app.add_option("--jobs", jobs, "worker threads")->check(CLI::Range(1u, 64u));
@@ -39,8 +38,9 @@ int main(int argc, char** argv) {
   const oracle::Result r = oracle::run(p, seed, runs, jobs);
   using sim::json_number;
   std::cout << "{\"schema\": \"bins-oracle/1\", \"profile\": \"" << to_string(p.sim.dynamics.model)
-            << "\", \"runs\": " << runs << ", \"seed\": " << seed << ",\n \"best\": {\"q_dps2\": "
-            << json_number(r.best.q_dps2) << ", \"step_sigma_dps\": " << json_number(r.best.step_sigma_dps)
+            << "\", \"runs\": " << runs << ", \"seed\": " << seed
+            << ",\n \"best\": {\"q_dps2\": " << json_number(r.best.q_dps2)
+            << ", \"step_sigma_dps\": " << json_number(r.best.step_sigma_dps)
             << ", \"rms_dps\": " << json_number(r.best.rms_dps) << ", \"rms_axis_dps\": ["
             << json_number(r.rms_axis_dps[0]) << ", " << json_number(r.rms_axis_dps[1]) << ", "
             << json_number(r.rms_axis_dps[2]) << "], \"p99_abs_error_dps\": " << json_number(r.p99_abs_error_dps)

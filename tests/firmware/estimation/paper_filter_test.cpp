@@ -30,7 +30,8 @@ TEST(PaperFilter, ConvergesOnConstantRateLikeARunningMean) {
   std::normal_distribution<double> n(0.0, 0.2);
   const Vec3 truth(0.05, -0.02, 0.01);
   const int k = 20000;
-  for (int i = 1; i <= k; ++i) ASSERT_EQ(f.step(sample(i * kT, truth + Vec3(n(rng), n(rng), n(rng)), 1e9)), StepResult::kAccepted);
+  for (int i = 1; i <= k; ++i)
+    ASSERT_EQ(f.step(sample(i * kT, truth + Vec3(n(rng), n(rng), n(rng)), 1e9)), StepResult::kAccepted);
   // P -> re / (k + re/p0) for Q ~ 0
   const double expect_var = 0.04 / (k + 0.04 / 0.225e-3);
   for (int i = 0; i < 3; ++i) {
@@ -71,7 +72,8 @@ TEST(PaperFilter, WithoutRestartTheStageStepLags) {
   p.restart_at_stage = false;
   const FlightProgram prog = FlightProgram::paper2012();
   ASSERT_EQ(f.configure(p, prog, GyroCalibration{}), FilterConfigStatus::kOk);
-  for (int i = 1; i <= static_cast<int>(115.0 / kT); ++i) (void)f.step(sample(i * kT, prog.nominal_rate_dps(i * kT), 0.0));
+  for (int i = 1; i <= static_cast<int>(115.0 / kT); ++i)
+    (void)f.step(sample(i * kT, prog.nominal_rate_dps(i * kT), 0.0));
   EXPECT_EQ(f.counters().reopenings, 0u);
   EXPECT_GT(std::abs(f.rate_dps()[2] - (-0.11)), 0.3);  // still near the stage-1 average
 }

@@ -10,9 +10,9 @@
 // recompiles them at the same optimisation without NDEBUG so Eigen's
 // assertion is live (BINS_ALLOC_EIGEN_LIVE). The negative controls prove that
 // each net does catch an allocation.
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <Eigen/Dense>
 
 #include <array>
 #include <cstdio>
@@ -108,7 +108,11 @@ const std::string g_tle_path = ::testing::TempDir() + "/bins_alloc_test." + std:
 
 std::string walker_text(double epoch_s) {
   bv::WalkerParams w;
-  w.total = 24; w.planes = 3; w.phasing = 1; w.altitude_km = 1414; w.inclination_deg = 52;
+  w.total = 24;
+  w.planes = 3;
+  w.phasing = 1;
+  w.altitude_km = 1414;
+  w.inclination_deg = 52;
   w.epoch_unix_s = epoch_s;
   if (bv::walker_delta(w, g_tl, bv::kMaxSatellites) != bv::WalkerError::kOk) return {};
   std::string text;
@@ -135,7 +139,7 @@ bool init_flags() {
   p.tle_files = {g_tle_path};
   p.stations = {{"EQ", 0.0, -40.0, 0.0, 5.0}, {"NORTH", 60.0, 15.0, 100.0, 5.0}};
   for (unsigned i = 0; i < 8; ++i) p.flags.push_back({g_tl[i].name, i % 2 ? "EQ" : "NORTH", i});
-  p.horizon_h = 1.0;          // short horizon: a refresh runs inside the 150 s test span
+  p.horizon_h = 1.0;  // short horizon: a refresh runs inside the 150 s test span
   p.refresh_lead_h = 0.99;
   const bv::InitReport r = g_flags.init(p, {text}, static_cast<hal::UtcNs>(std::llround(g_epoch_s * 1e9)));
   return r.ok;
@@ -221,7 +225,7 @@ LoopResult run_loop(FilterKind kind, bool allocate_in_filter, std::uint64_t tick
   faults.outlier_fraction = 0.01;  // exercise the gate and warning paths too
   faults.num_dropouts = 1;
   faults.dropout_start_s[0] = 40.0;
-  faults.dropout_len_s[0] = 0.5;   // and DEGRADED / recovery
+  faults.dropout_len_s[0] = 0.5;  // and DEGRADED / recovery
   sim::DirectRig rig(p, kind, faults, utc0);
   EXPECT_TRUE(rig.bank().ok()) << rig.bank().error();
   AllocatingFilter filter(rig.bank().get(kind));
@@ -265,8 +269,7 @@ TEST_P(NoHeapAfterInit, CanPathThroughPadLiftoffStaging) {
   EXPECT_EQ(r.allocations, 0u) << "heap allocations in the flight loop (CAN path)";
 }
 
-INSTANTIATE_TEST_SUITE_P(AllFilters, NoHeapAfterInit,
-                         ::testing::Values(FilterKind::kPaper, FilterKind::kFlight),
+INSTANTIATE_TEST_SUITE_P(AllFilters, NoHeapAfterInit, ::testing::Values(FilterKind::kPaper, FilterKind::kFlight),
                          [](const auto& param_info) {
                            return std::string(param_info.param == FilterKind::kPaper ? "paper" : "flight");
                          });

@@ -16,15 +16,24 @@ constexpr std::int64_t kT = 40'000'000;  // 40 ms
 
 class CountingWarnings final : public WarningSink {
  public:
-  void warn(const char* m) override { ++n; last = m; }
+  void warn(const char* m) override {
+    ++n;
+    last = m;
+  }
   int n = 0;
   std::string last;
 };
 
 class FixedFlags final : public FlagSource {
  public:
-  std::uint32_t flags(hal::UtcNs, bool& valid) override { valid = ok; return value; }
-  void service(hal::UtcNs, std::int64_t budget) override { ++services; last_budget = budget; }
+  std::uint32_t flags(hal::UtcNs, bool& valid) override {
+    valid = ok;
+    return value;
+  }
+  void service(hal::UtcNs, std::int64_t budget) override {
+    ++services;
+    last_budget = budget;
+  }
   std::uint32_t value = 0xA5A5A5A5u;
   bool ok = true;
   int services = 0;
@@ -280,9 +289,9 @@ TEST(Executive, InvalidSamplesAreRejectedBeforeTheFilter) {
 TEST(Executive, SequenceDuplicateGapAndOutOfOrder) {
   Rig r;
   r.gyro.push(1 * kT, 10, 0, 0, 0);
-  r.gyro.push(2 * kT, 10, 0, 0, 0);   // duplicate
-  r.gyro.push(3 * kT, 13, 0, 0, 0);   // gap of 2
-  r.gyro.push(4 * kT, 12, 0, 0, 0);   // out of order
+  r.gyro.push(2 * kT, 10, 0, 0, 0);  // duplicate
+  r.gyro.push(3 * kT, 13, 0, 0, 0);  // gap of 2
+  r.gyro.push(4 * kT, 12, 0, 0, 0);  // out of order
   r.gyro.push(5 * kT, 14, 0, 0, 0);
   r.gyro.push(6 * kT, 255 + 15 - 255, 0, 0, 0);  // 15: normal
   Executive ex(r.p, r.wiring());

@@ -35,7 +35,10 @@ TEST(PhaseLock, TracksAJitteringSensorWithoutDrift) {
     const std::int64_t sample = k * kP + static_cast<std::int64_t>(std::abs(jitter(rng)));
     while (deadline < sample - kP / 2) deadline += kP;
     deadline += l.update(deadline, sample);
-    if (k > 50) { sum_e += static_cast<double>(l.last_error_ns()); ++n; }
+    if (k > 50) {
+      sum_e += static_cast<double>(l.last_error_ns());
+      ++n;
+    }
     deadline += kP;
   }
   // Locked: the mean phase error stays well inside the jitter.
@@ -53,13 +56,20 @@ static std::vector<std::int64_t> run_loop(std::int64_t sensor_phase_ns, std::int
   std::vector<std::int64_t> pending, latency;
   for (int k = 0; k < ticks; ++k) {
     const std::int64_t until = deadline + window_ns;
-    while (next_sample <= deadline) { pending.push_back(next_sample); next_sample += kP; }
+    while (next_sample <= deadline) {
+      pending.push_back(next_sample);
+      next_sample += kP;
+    }
     std::int64_t now = deadline;
     const bool fresh = !pending.empty() && pending.back() >= deadline - kP / 2;
-    if (!fresh && next_sample <= until) { now = next_sample; pending.push_back(next_sample); next_sample += kP; }
-    else if (!fresh) now = until;
+    if (!fresh && next_sample <= until) {
+      now = next_sample;
+      pending.push_back(next_sample);
+      next_sample += kP;
+    } else if (!fresh) now = until;
     if (!pending.empty()) {
-      for (std::int64_t t : pending) if (k > ticks - 50) latency.push_back(now - t);
+      for (std::int64_t t : pending)
+        if (k > ticks - 50) latency.push_back(now - t);
       deadline += l.update(deadline, pending.back());
       pending.clear();
     }

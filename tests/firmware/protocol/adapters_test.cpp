@@ -187,7 +187,9 @@ TEST(CanGyroInput, CommandPollParksSamplesAndRingOverflowIsCounted) {
   bins::hal::GyroSample s;
   int n = 0;
   std::uint32_t first = 0;
-  while (in.poll(s) == Status::kOk) { if (n++ == 0) first = s.seq; }
+  while (in.poll(s) == Status::kOk) {
+    if (n++ == 0) first = s.seq;
+  }
   EXPECT_EQ(n, 16);
   EXPECT_EQ(first, 4u);  // oldest dropped
   EXPECT_EQ(in.counters().dropped_overflow, 4u);

@@ -44,10 +44,10 @@ TEST(CandumpLine, ParsesExtendedErrorEmptyAndDirectionSuffix) {
 
 TEST(CandumpLine, RejectsMalformedLines) {
   pr::CandumpRecord r;
-  for (const char* bad : {"garbage", "(1.0 vcan0 100#00", "(1.0) vcan0 1000#00", "(1.0) vcan0 800#00",
-                          "(1.0) vcan0 100#0", "(1.0) vcan0 100#000102030405060708", "(1.0) vcan0 100#0G",
-                          "(.5) vcan0 100#00", "(1.) vcan0 100#00", "(1.0)vcan0 100#00", "(1.0) vcan0",
-                          "(1.0) vcan0 100 00", "(1.0) aaaaaaaaaaaaaaaaaaaaaaaa 100#00"}) {
+  for (const char* bad :
+       {"garbage", "(1.0 vcan0 100#00", "(1.0) vcan0 1000#00", "(1.0) vcan0 800#00", "(1.0) vcan0 100#0",
+        "(1.0) vcan0 100#000102030405060708", "(1.0) vcan0 100#0G", "(.5) vcan0 100#00", "(1.) vcan0 100#00",
+        "(1.0)vcan0 100#00", "(1.0) vcan0", "(1.0) vcan0 100 00", "(1.0) aaaaaaaaaaaaaaaaaaaaaaaa 100#00"}) {
     EXPECT_EQ(pr::parse_candump_line(bad, r), pr::CandumpLine::kBad) << bad;
   }
   EXPECT_EQ(pr::parse_candump_line("   ", r), pr::CandumpLine::kBlank);
@@ -68,8 +68,8 @@ std::string gyro_line(double t, int seq, double x) {
   std::uint8_t b[8];
   pr::encode_gyro(g, b, 8);
   char buf[128];
-  std::snprintf(buf, sizeof buf, "(%.6f) vcan0 100#%02X%02X%02X%02X%02X%02X%02X%02X\n", t, b[0], b[1], b[2], b[3],
-                b[4], b[5], b[6], b[7]);
+  std::snprintf(buf, sizeof buf, "(%.6f) vcan0 100#%02X%02X%02X%02X%02X%02X%02X%02X\n", t, b[0], b[1], b[2], b[3], b[4],
+                b[5], b[6], b[7]);
   return buf;
 }
 }  // namespace

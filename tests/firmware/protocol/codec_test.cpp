@@ -146,12 +146,12 @@ TEST(Codec, StatusCarriesEighteenHealthBitsAndTwoModeBits) {
 
 TEST(Codec, TickRecordWrapsItsCountersAndSaturatesTheDrainCount) {
   pr::TickPayload t;
-  t.tick = 4097;            // mod 4096
-  t.frames_read = 70000;    // mod 4096
-  t.drain_frames = 300;     // saturates at 255
-  t.samples = 257;          // mod 256
-  t.slips = 4096 + 7;       // mod 4096
-  t.overruns = 5;           // mod 4
+  t.tick = 4097;          // mod 4096
+  t.frames_read = 70000;  // mod 4096
+  t.drain_frames = 300;   // saturates at 255
+  t.samples = 257;        // mod 256
+  t.slips = 4096 + 7;     // mod 4096
+  t.overruns = 5;         // mod 4
   t.tx_failed = true;
   t.input_error = false;
   pr::Payload b{};
@@ -293,15 +293,25 @@ double generic_phys(const pr::SignalDef& s, const std::uint8_t* b) {
   const std::uint64_t raw = pr::get_raw(b, s);
   return raw == nan_marker(s) ? std::nan("") : pr::raw_to_phys(s, raw);
 }
-bool same_double(double a, double b) {
-  return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0;
-}
+bool same_double(double a, double b) { return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0; }
 // Values around every interesting point of a signal: random over twice its
 // range, exact rounding ties, the limits, and the special values.
 std::vector<double> probe_values(const pr::SignalDef& s, std::mt19937_64& rng) {
-  std::vector<double> v = {0.0, -0.0, s.min, s.max, s.min - s.factor, s.max + s.factor, 1e300, -1e300,
-                           std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                           std::nan(""), s.factor * 0.5, -s.factor * 0.5, s.factor * 1.5, -s.factor * 2.5};
+  std::vector<double> v = {0.0,
+                           -0.0,
+                           s.min,
+                           s.max,
+                           s.min - s.factor,
+                           s.max + s.factor,
+                           1e300,
+                           -1e300,
+                           std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity(),
+                           std::nan(""),
+                           s.factor * 0.5,
+                           -s.factor * 0.5,
+                           s.factor * 1.5,
+                           -s.factor * 2.5};
   std::uniform_real_distribution<double> u(2 * s.min - 1.0, 2 * s.max + 1.0);
   std::uniform_int_distribution<int> k(-70000, 70000);
   for (int i = 0; i < 3000; ++i) {
@@ -361,13 +371,13 @@ TEST(Codec, EncodersAgreeWithTheGenericPrimitives) {
     ASSERT_EQ(pr::encode_status(st, b.data(), b.size()), 8u);
     ASSERT_EQ(b, generic_frame(pr::Message::kStatus,
                                {st.mode & 0x3u, st.counter & 0xFu, st.health & 0x3FFFFu, st.visibility}));
-    pr::TickPayload tk{u32(rng), u32(rng), u32(rng) >> (u32(rng) % 32), u32(rng), u32(rng), u32(rng),
-                       (u32(rng) & 1u) != 0, (u32(rng) & 1u) != 0};
+    pr::TickPayload tk{u32(rng), u32(rng), u32(rng) >> (u32(rng) % 32), u32(rng),
+                       u32(rng), u32(rng), (u32(rng) & 1u) != 0,        (u32(rng) & 1u) != 0};
     ASSERT_EQ(pr::encode_tick(tk, b.data(), b.size()), 8u);
     ASSERT_EQ(b, generic_frame(pr::Message::kTick,
-                               {tk.tick & 0xFFFu, tk.frames_read & 0xFFFu, tk.drain_frames > 255u ? 255u : tk.drain_frames,
-                                tk.samples & 0xFFu, tk.slips & 0xFFFu, tk.overruns & 0x3u, tk.tx_failed ? 1u : 0u,
-                                tk.input_error ? 1u : 0u}));
+                               {tk.tick & 0xFFFu, tk.frames_read & 0xFFFu,
+                                tk.drain_frames > 255u ? 255u : tk.drain_frames, tk.samples & 0xFFu, tk.slips & 0xFFFu,
+                                tk.overruns & 0x3u, tk.tx_failed ? 1u : 0u, tk.input_error ? 1u : 0u}));
     pr::StartPayload sp{(std::uint64_t(u32(rng)) << 32 | u32(rng)) >> (u32(rng) % 16),
                         static_cast<std::uint8_t>(u32(rng)), (u32(rng) & 1u) != 0};
     ASSERT_EQ(pr::encode_start(sp, b.data(), b.size()), 8u);

@@ -34,7 +34,8 @@ struct DbcMessage {
   int dlc = 0;
   std::vector<DbcSignal> signals;
   const DbcSignal* find(const std::string& n) const {
-    for (const auto& s : signals) if (s.name == n) return &s;
+    for (const auto& s : signals)
+      if (s.name == n) return &s;
     return nullptr;
   }
 };
@@ -117,7 +118,10 @@ using Values = std::map<std::string, double>;
 std::vector<std::uint8_t> codec_encode(Message m, const Values& v) {
   pr::Payload buf{};
   std::size_t n = 0;
-  auto get = [&](const char* k) { auto it = v.find(k); return it == v.end() ? 0.0 : it->second; };
+  auto get = [&](const char* k) {
+    auto it = v.find(k);
+    return it == v.end() ? 0.0 : it->second;
+  };
   switch (m) {
     case Message::kGyro: {
       pr::GyroPayload g;
@@ -191,20 +195,27 @@ bool codec_decode(Message m, const std::vector<std::uint8_t>& b, Values& v) {
     case Message::kGyro: {
       pr::GyroPayload g;
       if (pr::decode_gyro(p, n, g) != pr::DecodeStatus::kOk) return false;
-      v = {{"GyroX_dps", g.rate_dps[0]}, {"GyroY_dps", g.rate_dps[1]}, {"GyroZ_dps", g.rate_dps[2]}, {"GyroSeq", g.seq}};
+      v = {
+          {"GyroX_dps", g.rate_dps[0]}, {"GyroY_dps", g.rate_dps[1]}, {"GyroZ_dps", g.rate_dps[2]}, {"GyroSeq", g.seq}};
       return true;
     }
     case Message::kRate: {
       pr::EstimatePayload e;
       if (pr::decode_rate(p, n, e) != pr::DecodeStatus::kOk) return false;
-      v = {{"RateX_dps", e.rate_dps[0]}, {"RateY_dps", e.rate_dps[1]}, {"RateZ_dps", e.rate_dps[2]}, {"RateCounter", e.counter}};
+      v = {{"RateX_dps", e.rate_dps[0]},
+           {"RateY_dps", e.rate_dps[1]},
+           {"RateZ_dps", e.rate_dps[2]},
+           {"RateCounter", e.counter}};
       return true;
     }
     case Message::kSigma: {
       pr::EstimatePayload e;
       if (pr::decode_sigma(p, n, e) != pr::DecodeStatus::kOk) return false;
-      v = {{"SigmaX_dps", e.sigma_dps[0]}, {"SigmaY_dps", e.sigma_dps[1]}, {"SigmaZ_dps", e.sigma_dps[2]},
-           {"SigmaCounter", e.counter}, {"EstimateValid", e.valid ? 1 : 0}};
+      v = {{"SigmaX_dps", e.sigma_dps[0]},
+           {"SigmaY_dps", e.sigma_dps[1]},
+           {"SigmaZ_dps", e.sigma_dps[2]},
+           {"SigmaCounter", e.counter},
+           {"EstimateValid", e.valid ? 1 : 0}};
       return true;
     }
     case Message::kStatus: {
@@ -216,7 +227,10 @@ bool codec_decode(Message m, const std::vector<std::uint8_t>& b, Values& v) {
     case Message::kCounters: {
       pr::CountersPayload c;
       if (pr::decode_counters(p, n, c) != pr::DecodeStatus::kOk) return false;
-      v = {{"Slips", c.slips}, {"Overruns", c.overruns}, {"RejectedSamples", c.rejected_samples}, {"DroppedFrames", c.dropped_frames}};
+      v = {{"Slips", c.slips},
+           {"Overruns", c.overruns},
+           {"RejectedSamples", c.rejected_samples},
+           {"DroppedFrames", c.dropped_frames}};
       return true;
     }
     case Message::kCommand: {
@@ -228,9 +242,14 @@ bool codec_decode(Message m, const std::vector<std::uint8_t>& b, Values& v) {
     case Message::kTick: {
       pr::TickPayload t;
       if (pr::decode_tick(p, n, t) != pr::DecodeStatus::kOk) return false;
-      v = {{"TickCounter", t.tick}, {"TickFramesRead", t.frames_read}, {"TickDrainFrames", t.drain_frames},
-           {"TickSamples", t.samples}, {"TickSlips", t.slips}, {"TickOverruns", t.overruns},
-           {"TickTxFailed", t.tx_failed ? 1 : 0}, {"TickInputError", t.input_error ? 1 : 0}};
+      v = {{"TickCounter", t.tick},
+           {"TickFramesRead", t.frames_read},
+           {"TickDrainFrames", t.drain_frames},
+           {"TickSamples", t.samples},
+           {"TickSlips", t.slips},
+           {"TickOverruns", t.overruns},
+           {"TickTxFailed", t.tx_failed ? 1 : 0},
+           {"TickInputError", t.input_error ? 1 : 0}};
       return true;
     }
     case Message::kStart: {
@@ -319,7 +338,8 @@ TEST_F(DbcTest, FixedNamesResolutionAndRangeRequirements) {
     EXPECT_LE(s->min, -300.0);
     EXPECT_GE(s->max, 300.0);
   }
-  for (const char* n : {"SigmaX_dps", "SigmaY_dps", "SigmaZ_dps"}) EXPECT_NE(msg(Message::kSigma).find(n), nullptr) << n;
+  for (const char* n : {"SigmaX_dps", "SigmaY_dps", "SigmaZ_dps"})
+    EXPECT_NE(msg(Message::kSigma).find(n), nullptr) << n;
   EXPECT_NE(msg(Message::kStatus).find("Mode"), nullptr);
   const DbcSignal* vis = msg(Message::kStatus).find("VisibilityFlags");
   ASSERT_NE(vis, nullptr);
@@ -368,13 +388,12 @@ TEST_F(DbcTest, CodecEncodeAgreesWithDbcDecode) {
       for (const auto& s : d.signals) {
         SCOPED_TRACE(d.name + "." + s.name);
         const double phys = to_phys(s, unpack(bytes, s));
-        if (in.count(s.name)) {
-          EXPECT_NEAR(phys, in[s.name], s.factor / 2 + 1e-9);
-        }
+        if (in.count(s.name)) { EXPECT_NEAR(phys, in[s.name], s.factor / 2 + 1e-9); }
         EXPECT_GE(phys, s.min - 1e-9);
         EXPECT_LE(phys, s.max + 1e-9);
       }
-      if (const DbcSignal* crc = d.signals.back().name.size() > 3 && is_crc(d.signals.back().name) ? &d.signals.back() : nullptr) {
+      if (const DbcSignal* crc =
+              d.signals.back().name.size() > 3 && is_crc(d.signals.back().name) ? &d.signals.back() : nullptr) {
         std::vector<std::uint8_t> covered{pr::message_def(m).data_id};
         covered.insert(covered.end(), bytes.begin(), bytes.end() - 1);
         EXPECT_EQ(unpack(bytes, *crc), crc_sae_j1850(covered)) << d.name;

@@ -36,11 +36,18 @@ struct Case {
   Case() {
     bv::parse_iso8601("2026-12-14T00:00:00Z", t0);
     bv::WalkerParams p;
-    p.total = 66; p.planes = 6; p.phasing = 2; p.altitude_km = 780.0; p.inclination_deg = 86.4;
+    p.total = 66;
+    p.planes = 6;
+    p.phasing = 2;
+    p.altitude_km = 780.0;
+    p.inclination_deg = 86.4;
     p.epoch_unix_s = t0;
     static bv::Tle tl[66];
     bv::walker_delta(p, tl, 66);
-    for (auto& t : tl) { bv::Sgp4Error e; con.add(t, e); }
+    for (auto& t : tl) {
+      bv::Sgp4Error e;
+      con.add(t, e);
+    }
     con.group();
     bv::make_station("EQ", 0, 0, 0, 10, st[0]);
     bv::make_station("MID", 45, 10, 200, 10, st[1]);
@@ -59,7 +66,8 @@ void run(benchmark::State& state, bool fast) {
   c.set_mask(static_cast<double>(state.range(1)));
   for (auto _ : state) {
     c.sched.reset_counters();
-    const auto s = fast ? c.sched.fast(c.t0, c.t0 + days * 86400.0, c.out) : c.sched.scan(c.t0, c.t0 + days * 86400.0, c.out);
+    const auto s =
+        fast ? c.sched.fast(c.t0, c.t0 + days * 86400.0, c.out) : c.sched.scan(c.t0, c.t0 + days * 86400.0, c.out);
     benchmark::DoNotOptimize(s);
   }
   state.counters["propagations"] = static_cast<double>(c.sched.counters().propagations);
@@ -111,9 +119,9 @@ void BM_FlagServiceDuringRefresh(benchmark::State& state) {
     long k = 0;
     do {
       const double us = timed_service(*src, t);
-      if (k == 0) first_us = std::max(first_us, us);        // plane intervals
+      if (k == 0) first_us = std::max(first_us, us);                 // plane intervals
       else if (!src->refreshing()) last_us = std::max(last_us, us);  // change list (sort)
-      else mid_worst_us = std::max(mid_worst_us, us);      // pair slices
+      else mid_worst_us = std::max(mid_worst_us, us);                // pair slices
       ++k;
       worst_us = std::max(worst_us, us);
       sum_us += us;
@@ -139,8 +147,11 @@ void BM_FlagServiceDuringTleUpdate(benchmark::State& state) {
   static auto* src = new bv::VisibilityFlagSource();
   const auto total = static_cast<std::uint32_t>(state.range(0));
   bv::WalkerParams w;
-  w.total = total; w.planes = total == 66 ? 6 : 16; w.phasing = total == 66 ? 2 : 1;
-  w.altitude_km = total == 66 ? 780.0 : 550.0; w.inclination_deg = total == 66 ? 86.4 : 53.0;
+  w.total = total;
+  w.planes = total == 66 ? 6 : 16;
+  w.phasing = total == 66 ? 2 : 1;
+  w.altitude_km = total == 66 ? 780.0 : 550.0;
+  w.inclination_deg = total == 66 ? 86.4 : 53.0;
   bv::parse_iso8601("2026-12-14T00:00:00Z", w.epoch_unix_s);
   static bv::Tle tl[bv::kMaxSatellites];
   bv::walker_delta(w, tl, bv::kMaxSatellites);

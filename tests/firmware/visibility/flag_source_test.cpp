@@ -2,13 +2,13 @@
 // sliced refresh during a simulated 25 Hz run, no allocation on the loop path.
 #include <gtest/gtest.h>
 
+#include <toml++/toml.h>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
 #include <new>
 #include <string>
-#include <toml++/toml.h>
 
 #include <sys/stat.h>
 
@@ -48,7 +48,11 @@ bins::hal::UtcNs ns(double s) { return static_cast<bins::hal::UtcNs>(std::llroun
 
 std::string walker_text(unsigned total, unsigned planes, double alt, double inc, double epoch_s = t0() - 600.0) {
   bv::WalkerParams p;
-  p.total = total; p.planes = planes; p.phasing = 1; p.altitude_km = alt; p.inclination_deg = inc;
+  p.total = total;
+  p.planes = planes;
+  p.phasing = 1;
+  p.altitude_km = alt;
+  p.inclination_deg = inc;
   p.epoch_unix_s = epoch_s;
   static bv::Tle tl[bv::kMaxSatellites];
   EXPECT_EQ(bv::walker_delta(p, tl, bv::kMaxSatellites), bv::WalkerError::kOk);
@@ -66,7 +70,9 @@ bv::VisibilityParams params() {
   p.enabled = true;
   p.tle_files = {"mem:walker"};
   p.stations = {{"EQ", 0.0, -40.0, 0.0, 5.0}, {"NORTH", 78.2, 15.4, 100.0, 10.0}};
-  p.flags = {{"WALKER-001-001", "EQ", 3}, {"WALKER-002-003", "EQ", 3}, {"WALKER-003-005", "NORTH", 7},
+  p.flags = {{"WALKER-001-001", "EQ", 3},
+             {"WALKER-002-003", "EQ", 3},
+             {"WALKER-003-005", "NORTH", 7},
              {"WALKER-001-002", "NORTH", 31}};
   p.horizon_h = 24.0;
   p.refresh_lead_h = 12.0;
@@ -109,7 +115,8 @@ mask_deg = 7.5
 satellite = "SAT-1"
 station = "EQ"
 bit = 31
-)", p);
+)",
+                             p);
   ASSERT_EQ(e, "");
   EXPECT_TRUE(p.enabled);
   ASSERT_EQ(p.tle_files.size(), 2u);
@@ -123,9 +130,13 @@ bit = 31
 }
 
 TEST(VisibilityConfig, RejectsBadValues) {
-  const char* base = "[visibility]\nenabled = true\ntle_files = [\"a\"]\n"
-                     "[[visibility.station]]\nname = \"EQ\"\nlat_deg = 0\nlon_deg = 0\n";
-  struct C { const char* extra; const char* key; };
+  const char* base =
+      "[visibility]\nenabled = true\ntle_files = [\"a\"]\n"
+      "[[visibility.station]]\nname = \"EQ\"\nlat_deg = 0\nlon_deg = 0\n";
+  struct C {
+    const char* extra;
+    const char* key;
+  };
   const C cases[] = {
       {"[[visibility.flag]]\nsatellite = \"S\"\nstation = \"EQ\"\nbit = 32\n", "visibility.flag[0].bit"},
       {"[[visibility.flag]]\nsatellite = \"S\"\nstation = \"XX\"\nbit = 1\n", "visibility.flag[0].station"},
@@ -152,7 +163,8 @@ TEST(VisibilityConfig, RejectsBadValues) {
 TEST(VisibilityConfig, TleFilesRelativeToTheConfigFile) {
   bv::VisibilityParams p;
   ASSERT_EQ(load("[visibility]\ntle_files = [\"a.tle\", \"/abs/b.tle\", \"sub/c.tle\"]\nmax_tle_age_h = 24\n", p,
-                 "/etc/bins/bins.toml"), "");
+                 "/etc/bins/bins.toml"),
+            "");
   ASSERT_EQ(p.tle_files.size(), 3u);
   EXPECT_EQ(p.tle_files[0], "/etc/bins/a.tle");
   EXPECT_EQ(p.tle_files[1], "/abs/b.tle");
@@ -186,7 +198,8 @@ TEST(VisibilityFlagSource, FlagsMatchAnIndependentScan) {
     for (const auto& fl : p.flags) {
       for (std::size_t i = 0; i < wl->size(); ++i) {
         const bv::Window& w = (*wl)[i];
-        if (std::string(con.sat(w.sat).tle.name) != fl.satellite || std::string(st[w.station].name) != fl.station) continue;
+        if (std::string(con.sat(w.sat).tle.name) != fl.satellite || std::string(st[w.station].name) != fl.station)
+          continue;
         if (std::fabs(t - w.aos_s) < 0.02 || std::fabs(t - w.los_s) < 0.02) near_edge = true;
         if (t >= w.aos_s && t < w.los_s) m |= 1u << fl.bit;
       }
@@ -422,7 +435,11 @@ TEST(VisibilityTleUpdate, SwapDuringA25HzRunWithoutAllocationOrInvalidTick) {
     } else {
       if (swap_tick < 0) swap_tick = u->ticks;
       const bool e = expect_bit(on_b, u->t, near);
-      if (!near) { mismatches_b += bit != e; ++checked_b; on_seen += e; }
+      if (!near) {
+        mismatches_b += bit != e;
+        ++checked_b;
+        on_seen += e;
+      }
     }
     u->src.service(ns(u->t), 2'000'000);
     u->t += 0.04;
@@ -448,11 +465,12 @@ TEST(VisibilityTleUpdate, SwapDuringA25HzRunWithoutAllocationOrInvalidTick) {
   const long ticks_taken = swap_tick - static_cast<long>(600.0 / 0.04);
   EXPECT_GT(ticks_taken, 3);
   EXPECT_LT(ticks_taken, 200) << "the update completes within a few seconds of 25 Hz slices";
-  std::printf("[ update ] swap %ld ticks after the request; %llu read + %llu parse slices, %llu bytes, worst "
-              "service() %llu propagations\n",
-              ticks_taken, static_cast<unsigned long long>(c.reload_read_slices),
-              static_cast<unsigned long long>(c.reload_parse_slices), static_cast<unsigned long long>(c.reload_bytes),
-              static_cast<unsigned long long>(c.max_service_propagations));
+  std::printf(
+      "[ update ] swap %ld ticks after the request; %llu read + %llu parse slices, %llu bytes, worst "
+      "service() %llu propagations\n",
+      ticks_taken, static_cast<unsigned long long>(c.reload_read_slices),
+      static_cast<unsigned long long>(c.reload_parse_slices), static_cast<unsigned long long>(c.reload_bytes),
+      static_cast<unsigned long long>(c.max_service_propagations));
 }
 
 TEST(VisibilityTleUpdate, EveryBadFileKeepsTheOldSetAndNamesLineAndField) {
@@ -470,7 +488,8 @@ TEST(VisibilityTleUpdate, EveryBadFileKeepsTheOldSetAndNamesLineAndField) {
     std::string m;
     for (int c = 0; c < 11; ++c) {
       std::string x = walker_text(24, 3, 1414.0, 52.0);
-      for (std::size_t at = x.find("WALKER-"); at != std::string::npos; at = x.find("WALKER-", at + 1)) x[at] = "ABCDEFGHIJK"[c];
+      for (std::size_t at = x.find("WALKER-"); at != std::string::npos; at = x.find("WALKER-", at + 1))
+        x[at] = "ABCDEFGHIJK"[c];
       m += x;
     }
     many = m;
@@ -479,7 +498,9 @@ TEST(VisibilityTleUpdate, EveryBadFileKeepsTheOldSetAndNamesLineAndField) {
   const std::string decaying = edit_line(edit_line(good, 2, [](std::string& l) { l.replace(53, 8, " 99999+0"); }), 3,
                                          [](std::string& l) { l.replace(52, 11, "16.30000000"); });
   const Case cases[] = {
-      {"checksum", edit_line(good, 9, [](std::string& l) { l[68] = l[68] == '0' ? '1' : '0'; }, false),
+      {"checksum",
+       edit_line(
+           good, 9, [](std::string& l) { l[68] = l[68] == '0' ? '1' : '0'; }, false),
        ":9: TLE line 2, field 'checksum': checksum mismatch"},
       {"field range", edit_line(good, 6, [](std::string& l) { l.replace(8, 8, "198.0000"); }),
        ":6: TLE line 2, field 'inclination': field out of range"},
@@ -523,7 +544,8 @@ TEST(VisibilityTleUpdate, EveryBadFileKeepsTheOldSetAndNamesLineAndField) {
     EXPECT_EQ(u->src.counters().reloads_accepted, 0u);
     EXPECT_NE(std::string(u->src.last_reload_error()).find(c.expect), std::string::npos) << u->src.last_reload_error();
     EXPECT_NE(std::string(u->sink.last).find("TLE update rejected, the 24-satellite set in service is kept"),
-              std::string::npos) << u->sink.last;
+              std::string::npos)
+        << u->sink.last;
     EXPECT_EQ(u->src.constellation().size(), 24u);
     EXPECT_DOUBLE_EQ(first_epoch(u->src), epoch);
     EXPECT_EQ(u->src.pair_count(), 4u);

@@ -22,8 +22,8 @@ double t0() {
   return t;
 }
 
-bv::Tle make_tle(const char* name, unsigned satnum, double incl, double raan, double ecc, double argp,
-                 double ma, double n_rev_day, double bstar = 0.0) {
+bv::Tle make_tle(const char* name, unsigned satnum, double incl, double raan, double ecc, double argp, double ma,
+                 double n_rev_day, double bstar = 0.0) {
   bv::Tle t;
   std::snprintf(t.name, sizeof t.name, "%s", name);
   t.has_name = true;
@@ -166,7 +166,10 @@ TEST(Schedule, IridiumLike66of6ThreeStationsMask5OneDay) {
   const double lat[3] = {0.0, 45.0, 78.0}, lon[3] = {0.0, 10.0, 15.0}, alt[3] = {0.0, 200.0, 100.0};
   for (int i = 0; i < 3; ++i) {
     bv::Station s;
-    ASSERT_EQ(bv::make_station(i == 0 ? "EQ" : i == 1 ? "MID" : "NORTH", lat[i], lon[i], alt[i], 5.0, s),
+    ASSERT_EQ(bv::make_station(i == 0   ? "EQ"
+                               : i == 1 ? "MID"
+                                        : "NORTH",
+                               lat[i], lon[i], alt[i], 5.0, s),
               bv::StationError::kOk);
     w->st.push_back(s);
   }
@@ -264,7 +267,7 @@ TEST(Grouping, ShellsPlanesAndTolerances) {
   bv::Sgp4Error e;
   // Walker-like 2 planes x 2 satellites (RAAN 0/180) + an odd inclination + an odd mean motion.
   const bv::Tle s[] = {
-      make_tle("A1", 1, 60.0, 0.0, 0.001, 0, 0, 14.0),   make_tle("A2", 2, 60.0, 0.0, 0.001, 0, 180, 14.0),
+      make_tle("A1", 1, 60.0, 0.0, 0.001, 0, 0, 14.0),    make_tle("A2", 2, 60.0, 0.0, 0.001, 0, 180, 14.0),
       make_tle("B1", 3, 60.0, 180.0, 0.001, 0, 90, 14.0), make_tle("B2", 4, 60.02, 180.0, 0.001, 0, 270, 14.0),
       make_tle("C", 5, 61.0, 0.0, 0.001, 0, 0, 14.0),     make_tle("D", 6, 60.0, 0.0, 0.001, 0, 0, 14.1)};
   for (const auto& t : s) ASSERT_EQ(c->add(t, e), bv::AddStatus::kOk);
@@ -282,20 +285,26 @@ TEST(Grouping, ShellsPlanesAndTolerances) {
 
 TEST(Walker, GeneratesTheDeltaPattern) {
   bv::WalkerParams p;
-  p.total = 24; p.planes = 3; p.phasing = 1; p.altitude_km = 1414; p.inclination_deg = 52;
+  p.total = 24;
+  p.planes = 3;
+  p.phasing = 1;
+  p.altitude_km = 1414;
+  p.inclination_deg = 52;
   p.epoch_unix_s = t0();
   bv::Tle tl[24];
   ASSERT_EQ(bv::walker_delta(p, tl, 24), bv::WalkerError::kOk);
   EXPECT_DOUBLE_EQ(tl[8].raan_deg, 120.0);
   EXPECT_DOUBLE_EQ(tl[9].mean_anomaly_deg, 45.0 + 15.0);  // slot 1 of plane 1: 360/8 + F*360/T
-  const double a = 6378.135 + 1414.0;  // Kepler: n = sqrt(mu / a^3)
+  const double a = 6378.135 + 1414.0;                     // Kepler: n = sqrt(mu / a^3)
   EXPECT_NEAR(tl[0].mean_motion_rev_per_day, std::sqrt(398600.8 / (a * a * a)) * 86400.0 / (2 * bv::kPi), 1e-7);
   EXPECT_STREQ(tl[23].name, "WALKER-003-008");
   p.phasing = 3;
   EXPECT_EQ(bv::walker_delta(p, tl, 24), bv::WalkerError::kPhasing);
-  p.phasing = 1; p.planes = 5;
+  p.phasing = 1;
+  p.planes = 5;
   EXPECT_EQ(bv::walker_delta(p, tl, 24), bv::WalkerError::kPlanes);
-  p.planes = 3; p.altitude_km = 100;
+  p.planes = 3;
+  p.altitude_km = 100;
   EXPECT_EQ(bv::walker_delta(p, tl, 24), bv::WalkerError::kAltitude);
   p.altitude_km = 1414;
   EXPECT_EQ(bv::walker_delta(p, tl, 10), bv::WalkerError::kCapacity);
@@ -326,8 +335,8 @@ TEST_P(RandomOrbits, FastEqualsScan) {
     const double emax = std::max(0.0, std::min(0.7, 1.0 - (6378.0 + 250.0) / a));
     char name[16];
     std::snprintf(name, sizeof name, "RND%d", k);
-    add(*w, make_tle(name, 94000u + static_cast<unsigned>(k), 180.0 * rnd(), 360.0 * rnd(), emax * rnd(),
-                     360.0 * rnd(), 360.0 * rnd(), n));
+    add(*w, make_tle(name, 94000u + static_cast<unsigned>(k), 180.0 * rnd(), 360.0 * rnd(), emax * rnd(), 360.0 * rnd(),
+                     360.0 * rnd(), n));
   }
   compare(*w, 24.0, 1);
 }

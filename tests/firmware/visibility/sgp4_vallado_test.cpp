@@ -65,15 +65,15 @@ TEST(Sgp4Vallado, MatchesEveryCaseOfTheVerificationSet) {
 
   // Error codes of the error cases, in file order (Vallado's test report, also
   // asserted by python-sgp4's own test-suite for the C++ library).
-  const std::vector<std::pair<long, int>> expected_errors = {
-      {22312, 1}, {28350, 1}, {28872, 6}, {29141, 6}, {33333, 4}, {33334, 3}, {20413, 6}};
+  const std::vector<std::pair<long, int>> expected_errors = {{22312, 1}, {28350, 1}, {28872, 6}, {29141, 6},
+                                                             {33333, 4}, {33334, 3}, {20413, 6}};
   std::vector<std::pair<long, int>> errors;
 
   double max_dr = 0.0, max_dv = 0.0;
   std::size_t compared = 0, case_index = 0;
   bv::TleParseOptions opt;
-  opt.allow_trailing_text = true;   // start/stop/step after column 69
-  opt.verify_checksum = false;      // three synthetic error cases carry bad checksums
+  opt.allow_trailing_text = true;  // start/stop/step after column 69
+  opt.verify_checksum = false;     // three synthetic error cases carry bad checksums
   for (std::size_t i = 0; i + 1 < tle_lines.size(); ++i) {
     const std::string& l1 = tle_lines[i];
     if (l1.size() < 2 || l1[0] != '1') continue;
@@ -131,8 +131,8 @@ TEST(Sgp4Vallado, MatchesEveryCaseOfTheVerificationSet) {
   EXPECT_EQ(case_index, ref.size());
   EXPECT_EQ(errors, expected_errors);
   EXPECT_GT(compared, 600u);
-  std::printf("[ vallado ] %zu states compared over %zu cases: max |dr| = %.3e km, max |dv| = %.3e km/s\n",
-              compared, case_index, max_dr, max_dv);
+  std::printf("[ vallado ] %zu states compared over %zu cases: max |dr| = %.3e km, max |dv| = %.3e km/s\n", compared,
+              case_index, max_dr, max_dv);
   RecordProperty("max_dr_km", std::to_string(max_dr));
   RecordProperty("max_dv_km_s", std::to_string(max_dv));
 }

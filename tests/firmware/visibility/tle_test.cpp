@@ -13,10 +13,8 @@ const char* kIssName = "ISS (ZARYA)";
 const char* kIss1 = "1 25544U 98067A   08264.51782528 -.00002182  00000-0 -11606-4 0  2927";
 const char* kIss2 = "2 25544  51.6416 247.4627 0006703 130.5360 325.0288 15.72125391563537";
 
-bv::TleParseError parse(const std::string& l1, const std::string& l2, bv::Tle& t,
-                        const char* name = nullptr) {
-  return bv::parse_tle_lines(name, name ? std::strlen(name) : 0, l1.data(), l1.size(), l2.data(),
-                             l2.size(), t);
+bv::TleParseError parse(const std::string& l1, const std::string& l2, bv::Tle& t, const char* name = nullptr) {
+  return bv::parse_tle_lines(name, name ? std::strlen(name) : 0, l1.data(), l1.size(), l2.data(), l2.size(), t);
 }
 // Replaces columns [col, col+len) (1-based) and fixes the checksum.
 std::string patch(std::string l, int col, const std::string& s, bool fix_sum = true) {
@@ -43,8 +41,8 @@ TEST(Tle, ParsesTwoLineAndThreeLineForms) {
   EXPECT_EQ(t.rev_number, 56353u);
   EXPECT_STREQ(t.intl_designator, "98067A");
 
-  const std::string buf = std::string(kIssName) + "  \r\n" + kIss1 + "\r\n" + kIss2 + "\r\n\n# c\n" +
-                          kIss1 + "\n" + kIss2;
+  const std::string buf =
+      std::string(kIssName) + "  \r\n" + kIss1 + "\r\n" + kIss2 + "\r\n\n# c\n" + kIss1 + "\n" + kIss2;
   bv::Tle out[4];
   std::size_t n = 0;
   const auto e = bv::parse_tle_buffer(buf.data(), buf.size(), out, 4, n);
@@ -99,31 +97,30 @@ TEST_P(TleFieldErrors, RejectedWithLineAndField) {
 
 INSTANTIATE_TEST_SUITE_P(
     Fields, TleFieldErrors,
-    ::testing::Values(
-        FieldCase{1, 3, "2554x", bv::TleError::kFieldFormat, "catalogue number"},
-        FieldCase{1, 8, "X", bv::TleError::kFieldRange, "classification"},
-        FieldCase{1, 19, " 8", bv::TleError::kFieldFormat, "epoch year"},
-        FieldCase{1, 21, "000.51782528", bv::TleError::kFieldRange, "epoch day"},
-        FieldCase{1, 21, "367.51782528", bv::TleError::kFieldRange, "epoch day"},
-        FieldCase{1, 21, "26a.51782528", bv::TleError::kFieldFormat, "epoch day"},
-        FieldCase{1, 34, "-.0000x182", bv::TleError::kFieldFormat, "mean motion derivative"},
-        FieldCase{1, 45, " 0000a-0", bv::TleError::kFieldFormat, "mean motion second derivative"},
-        FieldCase{1, 54, "-11606*4", bv::TleError::kFieldFormat, "bstar"},
-        FieldCase{1, 63, "x", bv::TleError::kFieldFormat, "ephemeris type"},
-        FieldCase{1, 65, " 2x2", bv::TleError::kFieldFormat, "element set number"},
-        FieldCase{1, 33, "x", bv::TleError::kFieldFormat, "field separator"},
-        FieldCase{2, 3, "25545", bv::TleError::kSatnumMismatch, "catalogue number"},
-        FieldCase{2, 9, "180.0001", bv::TleError::kFieldRange, "inclination"},
-        FieldCase{2, 9, " 51.6a16", bv::TleError::kFieldFormat, "inclination"},
-        FieldCase{2, 18, "360.1000", bv::TleError::kFieldRange, "right ascension of ascending node"},
-        FieldCase{2, 27, "00067x3", bv::TleError::kFieldFormat, "eccentricity"},
-        FieldCase{2, 35, "-30.5360", bv::TleError::kFieldRange, "argument of perigee"},
-        FieldCase{2, 44, "365.0288", bv::TleError::kFieldRange, "mean anomaly"},
-        FieldCase{2, 53, " 0.00000000", bv::TleError::kFieldRange, "mean motion"},
-        FieldCase{2, 53, "25.72125391", bv::TleError::kFieldRange, "mean motion"},
-        FieldCase{2, 53, "15.7212539x", bv::TleError::kFieldFormat, "mean motion"},
-        FieldCase{2, 64, "5635x", bv::TleError::kFieldFormat, "revolution number"},
-        FieldCase{2, 1, "3", bv::TleError::kLineNumber, "line number"}),
+    ::testing::Values(FieldCase{1, 3, "2554x", bv::TleError::kFieldFormat, "catalogue number"},
+                      FieldCase{1, 8, "X", bv::TleError::kFieldRange, "classification"},
+                      FieldCase{1, 19, " 8", bv::TleError::kFieldFormat, "epoch year"},
+                      FieldCase{1, 21, "000.51782528", bv::TleError::kFieldRange, "epoch day"},
+                      FieldCase{1, 21, "367.51782528", bv::TleError::kFieldRange, "epoch day"},
+                      FieldCase{1, 21, "26a.51782528", bv::TleError::kFieldFormat, "epoch day"},
+                      FieldCase{1, 34, "-.0000x182", bv::TleError::kFieldFormat, "mean motion derivative"},
+                      FieldCase{1, 45, " 0000a-0", bv::TleError::kFieldFormat, "mean motion second derivative"},
+                      FieldCase{1, 54, "-11606*4", bv::TleError::kFieldFormat, "bstar"},
+                      FieldCase{1, 63, "x", bv::TleError::kFieldFormat, "ephemeris type"},
+                      FieldCase{1, 65, " 2x2", bv::TleError::kFieldFormat, "element set number"},
+                      FieldCase{1, 33, "x", bv::TleError::kFieldFormat, "field separator"},
+                      FieldCase{2, 3, "25545", bv::TleError::kSatnumMismatch, "catalogue number"},
+                      FieldCase{2, 9, "180.0001", bv::TleError::kFieldRange, "inclination"},
+                      FieldCase{2, 9, " 51.6a16", bv::TleError::kFieldFormat, "inclination"},
+                      FieldCase{2, 18, "360.1000", bv::TleError::kFieldRange, "right ascension of ascending node"},
+                      FieldCase{2, 27, "00067x3", bv::TleError::kFieldFormat, "eccentricity"},
+                      FieldCase{2, 35, "-30.5360", bv::TleError::kFieldRange, "argument of perigee"},
+                      FieldCase{2, 44, "365.0288", bv::TleError::kFieldRange, "mean anomaly"},
+                      FieldCase{2, 53, " 0.00000000", bv::TleError::kFieldRange, "mean motion"},
+                      FieldCase{2, 53, "25.72125391", bv::TleError::kFieldRange, "mean motion"},
+                      FieldCase{2, 53, "15.7212539x", bv::TleError::kFieldFormat, "mean motion"},
+                      FieldCase{2, 64, "5635x", bv::TleError::kFieldFormat, "revolution number"},
+                      FieldCase{2, 1, "3", bv::TleError::kLineNumber, "line number"}),
     [](const ::testing::TestParamInfo<FieldCase>& i) {
       return bins::test::param_name(
           i.index, "line" + std::to_string(i.param.line) + "_col" + std::to_string(i.param.col) + "_", i.param.field);

@@ -82,14 +82,12 @@ TEST(SimDiscrete, RecordsOutputChangesAndFaults) {
 
 TEST(SimDiscrete, ScriptedBouncyLiftoffIsDebounced) {
   bins::sim::SimClock clk(0, 0);
-  bins::sim::SimDiscrete io(clk, 10.0, true, true);  // active-low, idle high
+  bins::sim::SimDiscrete io(clk, 10.0, true, true);              // active-low, idle high
   ASSERT_TRUE(io.script_bouncy(1000 * kMs, false, 3, 1 * kMs));  // lands low at 1006 ms
   bins::hal::DiscreteInputs in;
   for (int tick = 0; tick < 30; ++tick) {  // 25 Hz ticks up to 1.2 s
     io.read_inputs(in);
-    if (clk.now() < 1016 * kMs) {
-      EXPECT_EQ(in.levels, 0u) << tick;
-    }
+    if (clk.now() < 1016 * kMs) { EXPECT_EQ(in.levels, 0u) << tick; }
     clk.advance(40 * kMs);
   }
   io.read_inputs(in);
@@ -172,7 +170,9 @@ offset = 0
 signal = "heartbeat"
 offset = 1
 active_low = true
-)", p), "");
+)",
+                      p),
+            "");
   EXPECT_TRUE(p.enabled);
   EXPECT_TRUE(p.liftoff_enabled);
   EXPECT_EQ(p.liftoff_offset, 7u);
@@ -181,10 +181,12 @@ active_low = true
   EXPECT_TRUE(p.outputs[1].active_low);
 
   bins::hal_linux::GpioParams q;
-  EXPECT_NE(load_gpio("[gpio]\n[[gpio.output]]\nbit = 40\noffset = 1\n", q).find("gpio.output[0].bit"), std::string::npos);
+  EXPECT_NE(load_gpio("[gpio]\n[[gpio.output]]\nbit = 40\noffset = 1\n", q).find("gpio.output[0].bit"),
+            std::string::npos);
   EXPECT_NE(load_gpio("[gpio]\n[[gpio.output]]\nbit = 1\n", q).find("offset"), std::string::npos);
   EXPECT_NE(load_gpio("[gpio]\n[[gpio.output]]\nbit = 1\noffset = 2\n[[gpio.output]]\nbit = 2\noffset = 2\n", q)
-                .find("used twice"), std::string::npos);
+                .find("used twice"),
+            std::string::npos);
   EXPECT_NE(load_gpio("[gpio]\nliftoff_offset = 2\n[[gpio.output]]\nbit = 1\noffset = 2\n", q).find("lift-off"),
             std::string::npos);
   EXPECT_NE(load_gpio("[gpio]\nchipp = \"x\"\n", q).find("chipp"), std::string::npos);

@@ -38,6 +38,6 @@ TEST(RxTimeAnchor, AStepOfTheRealtimeClockReAnchorsItOnce) {
   EXPECT_EQ(a.generation(), 1u);
   EXPECT_EQ(a.offset_ns(), off + 250'000'000);
   EXPECT_FALSE(a.update(30, 30 + off + 250'000'400, 40));  // the same base: no further step
-  EXPECT_TRUE(a.update(50, 50 + off - 2'000'000, 60));    // stepped back
+  EXPECT_TRUE(a.update(50, 50 + off - 2'000'000, 60));     // stepped back
   EXPECT_EQ(a.generation(), 2u);
 }

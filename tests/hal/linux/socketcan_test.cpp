@@ -12,10 +12,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
-#include <atomic>
 
 #include "posix_clock.hpp"
 #include "socketcan_iface.hpp"
@@ -287,7 +287,7 @@ TEST(SocketCan, InterfaceDownThenUpResumesOnTheSameSocket) {
   f.dlc = 0;
   EXPECT_EQ(rx.send(f), Status::kDown);
   g_clock.sleep_until(g_clock.now() + 50'000'000);
-  EXPECT_EQ(rx.receive(f), Status::kDown);  // still down after a re-check
+  EXPECT_EQ(rx.receive(f), Status::kDown);   // still down after a re-check
   EXPECT_EQ(rx.counters().down_events, 1u);  // one transition
   sh("ip link set vcan0 up");
   g_clock.sleep_until(g_clock.now() + 50'000'000);

@@ -379,7 +379,7 @@ TEST(BenchJudge, FlagsFollowingTheScheduleAreJudgedAndPass) {
   const Verdict v = f.run();
   EXPECT_EQ(v.failed(), 0) << ::testing::PrintToString(failed(v));
   ASSERT_NE(find(v, "visibility.schedule_edges"), nullptr);
-  EXPECT_EQ(find(v, "visibility.schedule_edges")->figure, 13);  // edges at 4, 8, ..., 52 s
+  EXPECT_EQ(find(v, "visibility.schedule_edges")->figure, 13);              // edges at 4, 8, ..., 52 s
   EXPECT_NEAR(find(v, "visibility.edge_delay_max_ms")->figure, 5.0, 1e-3);  // UTC ~1e9 s: 0.1 us resolution
   EXPECT_EQ(find(v, "gpio.flags_vs_schedule")->figure, 0);
 }

@@ -7,13 +7,13 @@
 #include <sstream>
 #include <string>
 
-#include "support/param_name.hpp"
 #include "bench_debugfs.hpp"
 #include "bench_report.hpp"
 #include "bench_scenario.hpp"
 #include "bench_schedule.hpp"
 #include "bins/config/config_loader.hpp"
 #include "bins/visibility/schedule.hpp"
+#include "support/param_name.hpp"
 
 namespace bins::bench {
 namespace {
@@ -45,7 +45,8 @@ magnitude_dps = 40.0
 [limits]
 latency_p99_ms = 15.0
 band_dps = [0.1, 0.08]
-)", "t.toml", sc);
+)",
+                                      "t.toml", sc);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(sc.name, "hil");
   EXPECT_EQ(sc.pad_s, 12.5);

@@ -64,15 +64,18 @@ void recover(const Known& k, std::uint64_t seed, Tally& t) {
   opt.seed = seed + 100;
   for (std::uint32_t a = 0; a < 3; ++a) {
     const allan::AxisResult r = allan::analyse(y[a].data(), y[a].size(), kT, opt, a);
-    const struct { const allan::Figure& f; double truth, wrong; const char* name; } figs[] = {
-        {r.n, k.n, 2.0 * k.n, "N"}, {r.b, k.b, 2.0 * k.b, "B"}, {r.k, k.k, 4.0 * k.k, "K"}};
+    const struct {
+      const allan::Figure& f;
+      double truth, wrong;
+      const char* name;
+    } figs[] = {{r.n, k.n, 2.0 * k.n, "N"}, {r.b, k.b, 2.0 * k.b, "B"}, {r.k, k.k, 4.0 * k.k, "K"}};
     for (const auto& f : figs) {
       SCOPED_TRACE(std::string(f.name) + " axis " + std::to_string(a) + " seed " + std::to_string(seed));
       EXPECT_GT(f.f.sigma, 0.0);
       EXPECT_TRUE(f.f.consistent_with(f.truth, 3.0))
           << f.f.value << " +- " << f.f.sigma << " (raw " << f.f.raw << ") vs " << f.truth;
-      EXPECT_FALSE(f.f.consistent_with(f.wrong, 3.0)) << "a wrong model is detected: " << f.f.value << " +- "
-                                                      << f.f.sigma << " vs " << f.wrong;
+      EXPECT_FALSE(f.f.consistent_with(f.wrong, 3.0))
+          << "a wrong model is detected: " << f.f.value << " +- " << f.f.sigma << " vs " << f.wrong;
       ++t.checks;
       t.within2 += f.f.consistent_with(f.truth, 2.0);
     }
@@ -82,7 +85,7 @@ void recover(const Known& k, std::uint64_t seed, Tally& t) {
 TEST(Allan, RecoversKnownFiguresWithinTheirUncertainty) {
   Tally t;
   for (std::uint64_t seed : {1, 2}) {
-    recover({0.04, 0.01, 2e-3}, seed, t);      // K visible from ~75 s
+    recover({0.04, 0.01, 2e-3}, seed, t);        // K visible from ~75 s
     recover({0.02, 0.004, 1e-3}, seed + 10, t);  // quieter unit, K from ~50 s
   }
   // Honest uncertainty: about 95 % of the figures within 2 sigma (36 checks: at least 31).
@@ -111,7 +114,8 @@ TEST(Allan, SamplingChecks) {
   EXPECT_NEAR(s.period_s, kT, 1e-12);
   EXPECT_NEAR(s.lsb, 0.07326, 1e-9) << "the output grid is found";
   std::array<std::vector<double>, 3> requant = y;  // the LSB re-quantised to 0.01 (a CAN frame)
-  for (auto& v : requant) for (double& x : v) x = 0.01 * std::round(x / 0.01);
+  for (auto& v : requant)
+    for (double& x : v) x = 0.01 * std::round(x / 0.01);
   EXPECT_EQ(allan::check_sampling(t, requant.data(), 1000, s), "");
   EXPECT_NEAR(s.lsb, 0.01, 1e-9) << "steps of 0.07 and 0.08: the grid is their 0.01";
   std::array<std::vector<double>, 3> smooth = static_log({0.04, 0.0, 0.0}, 100.0, 7);
@@ -128,7 +132,8 @@ TEST(Allan, SamplingChecks) {
   auto y3 = y;
   std::fill(y3[2].begin(), y3[2].end(), 0.5);
   EXPECT_NE(allan::check_sampling(t, y3.data(), 1000, s).find("axis z is constant"), std::string::npos);
-  EXPECT_LT(allan::fit(allan::overlapping(y3[2].data(), y3[2].size(), kT, allan::cluster_sizes(y3[2].size()))).n2, 1e-30)
+  EXPECT_LT(allan::fit(allan::overlapping(y3[2].data(), y3[2].size(), kT, allan::cluster_sizes(y3[2].size()))).n2,
+            1e-30)
       << "a constant log fits to (rounding-level) zero, no division by zero";
   auto t3 = t;  // 1 of 40 samples missing: 2.5 % gaps
   for (std::size_t i = 0; i < t3.size(); ++i) t3[i] += static_cast<double>(i / 40) * kT;

@@ -44,8 +44,8 @@ TEST(InRunBias, GaussMarkovVarianceAndCorrelation) {
   for (double y : x) m += y / n;
   for (int k = 0; k < n; ++k) v += (x[k] - m) * (x[k] - m) / n;
   for (int k = 0; k + lag < n; ++k) c += (x[k] - m) * (x[k + lag] - m) / (n - lag);
-  EXPECT_NEAR(std::sqrt(v), 0.1, 0.015);      // sd of the estimate ~0.0035 (800 correlation times)
-  EXPECT_NEAR(c / v, std::exp(-1.0), 0.06);   // correlation e^(-lag T / tau)
+  EXPECT_NEAR(std::sqrt(v), 0.1, 0.015);     // sd of the estimate ~0.0035 (800 correlation times)
+  EXPECT_NEAR(c / v, std::exp(-1.0), 0.06);  // correlation e^(-lag T / tau)
 }
 
 TEST(InRunBias, RandomWalkVarianceGrowsAsKSquaredT) {
@@ -74,7 +74,10 @@ TEST(InRunBias, FlickerSumHasAFlatAllanFloorAtB) {
   double peak = 0.0, at = 0.0;
   for (double tau = 0.1; tau < 1000.0; tau *= 1.01) {
     const double a = std::sqrt(avar_gauss_markov(1.0, 10.0, tau));
-    if (a > peak) { peak = a; at = tau; }
+    if (a > peak) {
+      peak = a;
+      at = tau;
+    }
   }
   EXPECT_NEAR(peak, kGmPeakFactor, 1e-3);
   EXPECT_NEAR(at / 10.0, kGmPeakTau, 0.02);
@@ -140,12 +143,16 @@ TEST(InRunBias, PaperTermsKeepTheirBitsWhenInRunTermsAreOn) {
 
 TEST(InRunBias, Adis16350PresetTheoryMatchesItsDataSheetFigures) {
   const SimErrorModelParams e = SimErrorModelParams::adis16350();
-  const FlickerSum f = FlickerSum::make(e.bias_instability_dps, e.bias_instability_tau_min_s, e.bias_instability_tau_max_s);
+  const FlickerSum f =
+      FlickerSum::make(e.bias_instability_dps, e.bias_instability_tau_min_s, e.bias_instability_tau_max_s);
   double min_adev = 1e9, at = 0.0;
   for (double tau = kT; tau < 1e4; tau *= 1.05) {
     const double a = std::sqrt(avar_white(e.noise_sigma_dps, kT, tau) + f.avar(tau) +
                                avar_random_walk(e.bias_rw_dps_per_sqrt_s, kT, tau));
-    if (a < min_adev) { min_adev = a; at = tau; }
+    if (a < min_adev) {
+      min_adev = a;
+      at = tau;
+    }
   }
   // The whole curve's minimum (what a data sheet calls in-run bias stability)
   // is within 10 % of B = 0.015 deg/s, at 10^1..10^3 s.

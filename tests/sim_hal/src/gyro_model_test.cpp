@@ -42,8 +42,8 @@ TEST(GyroModel, MeasurementEquationEq4) {
   m.start_run(7, 3);
   const double t = 100.0;
   GyroTruthSample g = m.sample(t);
-  const Vec3 expect = (Mat3::Identity() + m.h0()) * g.truth_dps + m.bias_dps() +
-                      m.drift_deg_per_sqrt_s() / std::sqrt(t);
+  const Vec3 expect =
+      (Mat3::Identity() + m.h0()) * g.truth_dps + m.bias_dps() + m.drift_deg_per_sqrt_s() / std::sqrt(t);
   EXPECT_NEAR((g.measured_dps - expect).norm(), 0.0, 1e-15);
   // eq. 3 sign pattern: H0(1,0) = -dalpha_yx, so H0 is not symmetric in general.
   EXPECT_NE(m.h0()(0, 1), m.h0()(1, 0));
@@ -88,9 +88,7 @@ TEST(GyroModel, SameSeedSameBitsDifferentRunDifferentDraws) {
   GyroModel a(s, FlightProgram::paper2012()), b(s, FlightProgram::paper2012());
   a.start_run(5, 1);
   b.start_run(5, 1);
-  for (int k = 1; k < 100; ++k) {
-    EXPECT_EQ(a.sample(k * 0.04).measured_dps, b.sample(k * 0.04).measured_dps);
-  }
+  for (int k = 1; k < 100; ++k) { EXPECT_EQ(a.sample(k * 0.04).measured_dps, b.sample(k * 0.04).measured_dps); }
   b.start_run(5, 2);
   EXPECT_NE(a.bias_dps(), b.bias_dps());
 }

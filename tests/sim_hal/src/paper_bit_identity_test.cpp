@@ -83,7 +83,8 @@ TEST(PaperBitIdentity, WholeFlightsHashAsBefore) {
     const std::uint64_t h = flight_hash(variant(c.name), c.seed, c.run);
     char got[32];
     std::snprintf(got, sizeof got, "0x%016llxull", static_cast<unsigned long long>(h));
-    EXPECT_EQ(h, kArmhf ? c.expect_arm : c.expect) << c.name << " seed " << c.seed << " run " << c.run << ": got " << got;
+    EXPECT_EQ(h, kArmhf ? c.expect_arm : c.expect)
+        << c.name << " seed " << c.seed << " run " << c.run << ": got " << got;
   }
 }
 

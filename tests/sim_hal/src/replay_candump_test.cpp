@@ -8,11 +8,11 @@
 // byte. Negative controls: a corrupted log makes the replay differ.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <algorithm>
-#include <array>
 #include <random>
 #include <string>
 #include <vector>
@@ -108,13 +108,13 @@ class FaultySensor final : public sim::FrameSource {
     if (k == 40) send_command(hal::Command::kResetToAlign, t);   // on the pad
     if (k == 300) send_command(hal::Command::kLiftoff, t);       // again in flight: ignored
     if (k == 301) send_command(hal::Command::kResetToAlign, t);  // in flight: ignored
-    if (k == 90 || (k >= 220 && k < 232)) return;                 // a gap; a silence (DEGRADED)
+    if (k == 90 || (k >= 220 && k < 232)) return;                // a gap; a silence (DEGRADED)
     protocol::GyroPayload g;
     for (int a = 0; a < 3; ++a) g.rate_dps[static_cast<std::size_t>(a)] = ts.measured_dps[a];
     g.seq = static_cast<std::uint8_t>(k);
     if (k == 70) g.rate_dps[1] = NAN;
-    if (k == 75) g.rate_dps = {1e6, 1e6, 1e6};   // saturated
-    if (k == 260) g.rate_dps[0] += 40.0;          // an outlier for the gate
+    if (k == 75) g.rate_dps = {1e6, 1e6, 1e6};  // saturated
+    if (k == 260) g.rate_dps[0] += 40.0;        // an outlier for the gate
     hal::CanFrame f;
     f.id = p_.can.gyro_id;
     f.dlc = static_cast<std::uint8_t>(protocol::encode_gyro(g, f.data.data(), 8));
@@ -193,12 +193,13 @@ std::string candump_line(const hal::CanFrame& f, std::int64_t t_unix_ns) {
   char b[96];
   int n = std::snprintf(b, sizeof b, "(%lld.%06lld) vcan0 %03X#", static_cast<long long>(t_unix_ns / 1'000'000'000),
                         static_cast<long long>(t_unix_ns % 1'000'000'000 / 1000), f.id);
-  for (std::uint8_t i = 0; i < f.dlc; ++i) n += std::snprintf(b + n, sizeof b - static_cast<std::size_t>(n), "%02X", f.data[i]);
+  for (std::uint8_t i = 0; i < f.dlc; ++i)
+    n += std::snprintf(b + n, sizeof b - static_cast<std::size_t>(n), "%02X", f.data[i]);
   return std::string(b, static_cast<std::size_t>(n)) + "\n";
 }
 
 struct Flight {
-  std::string log;          // candump -l text of everything on the bus
+  std::string log;  // candump -l text of everything on the bus
   ExecutiveCounters counters;
   std::uint64_t published = 0, ticks = 0, commands = 0;
   bool navigated = false, degraded = false;
@@ -238,7 +239,7 @@ Flight fly(int ticks, int step_tick = -1) {
   for (int k = 1; k <= ticks; ++k) {
     if (k == step_tick) fw.step(750'000'000, clock.now());
     if (k == 120) clock.late = 2 * kP + 3'000'000;  // a slip: two deadlines skipped
-    bus.set_down(k >= 330 && k < 336);             // the interface goes down for 6 ticks
+    bus.set_down(k >= 330 && k < 336);              // the interface goes down for 6 ticks
     EXPECT_EQ(ex.tick(), ExecStatus::kOk);
     hal::CanFrame f;
     while (logger.receive(f) == hal::Status::kOk) r.log += candump_line(f, fw.logged(f.t_ns));
@@ -302,7 +303,8 @@ TEST_F(ExactReplay, TheRecordedFlightHasEveryFaultInIt) {
   std::size_t drained = 0;
   for (const protocol::CandumpRecord& r : parse(flight().log)) {
     protocol::TickPayload t;
-    if (r.frame.id == 0x214 && protocol::decode_tick(r.frame.data.data(), r.frame.dlc, t) == protocol::DecodeStatus::kOk)
+    if (r.frame.id == 0x214 &&
+        protocol::decode_tick(r.frame.data.data(), r.frame.dlc, t) == protocol::DecodeStatus::kOk)
       drained += t.drain_frames > 0 ? 1 : 0;
   }
   EXPECT_GE(drained, 1u);  // the lift-off command and sample 151, during the overrun
@@ -334,7 +336,8 @@ TEST_F(ExactReplay, ACorruptedSampleMakesTheReplayDiffer) {
   std::string text;
   for (protocol::CandumpRecord& r : recs) {
     protocol::GyroPayload g;
-    if (!done && r.frame.id == 0x100 && protocol::decode_gyro(r.frame.data.data(), r.frame.dlc, g) == protocol::DecodeStatus::kOk &&
+    if (!done && r.frame.id == 0x100 &&
+        protocol::decode_gyro(r.frame.data.data(), r.frame.dlc, g) == protocol::DecodeStatus::kOk &&
         g.seq == 330 % 256 && ++seen == 2) {  // the second lap of the 8-bit sequence
       g.rate_dps[0] += 1.0;
       protocol::encode_gyro(g, r.frame.data.data(), 8);
@@ -358,7 +361,8 @@ TEST_F(ExactReplay, AWrongDrainCountInARecordMakesTheReplayDiffer) {
   bool seen_cmd = false, done = false;
   for (protocol::CandumpRecord& r : recs) {
     hal::Command c;
-    if (r.frame.id == 0x300 && protocol::decode_command(r.frame.data.data(), r.frame.dlc, c) == protocol::DecodeStatus::kOk &&
+    if (r.frame.id == 0x300 &&
+        protocol::decode_command(r.frame.data.data(), r.frame.dlc, c) == protocol::DecodeStatus::kOk &&
         c == hal::Command::kLiftoff)
       seen_cmd = true;
     protocol::TickPayload t;
@@ -420,8 +424,9 @@ TEST_F(ExactReplay, FramesLoggedBeforeTheFirmwareAreSkipped) {
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_TRUE(r.exact()) << sim::summary_line(r);
   EXPECT_EQ(r.compared, flight().published);
-  EXPECT_TRUE(std::any_of(r.notes.begin(), r.notes.end(),
-                          [](const std::string& n) { return n.find("3 frame(s) logged before") != std::string::npos; }));
+  EXPECT_TRUE(std::any_of(r.notes.begin(), r.notes.end(), [](const std::string& n) {
+    return n.find("3 frame(s) logged before") != std::string::npos;
+  }));
 }
 
 // A forward step of the logger's clock (a realtime step under SocketCAN) mid

@@ -30,7 +30,10 @@ TEST(ReplayCsv, FullPrecisionRoundTrip) {
 }
 
 TEST(ReplayCsv, Errors) {
-  struct Case { const char* text; const char* expect; };
+  struct Case {
+    const char* text;
+    const char* expect;
+  };
   const Case cases[] = {
       {"", "empty"},
       {"t_s,gx_dps,gy_dps\n0.04,0,0\n", "missing column 'gz_dps'"},

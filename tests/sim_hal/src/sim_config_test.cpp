@@ -34,7 +34,9 @@ TEST(SimConfig, DynamicsModelsAndKeys) {
   }
   Params p;
   ASSERT_TRUE(load("[sim.dynamics]\nmodel = \"dispersed\"\ndispersion_sigma_dps = 0.5\n"
-                   "dispersion_fraction = 0.1\nstaging_jitter_s = 0\n", p).ok);
+                   "dispersion_fraction = 0.1\nstaging_jitter_s = 0\n",
+                   p)
+                  .ok);
   EXPECT_EQ(p.sim.dynamics.dispersion_sigma_dps, 0.5);
   EXPECT_EQ(p.sim.dynamics.dispersion_fraction, 0.1);
   EXPECT_EQ(p.sim.dynamics.staging_jitter_s, 0.0);
@@ -72,7 +74,9 @@ TEST(SimConfig, InRunKeysAndTheirRanges) {
   ASSERT_TRUE(load("[sim.error_model]\nturn_on_bias_sigma_dps = 0.3\nbias_instability_dps = 0.01\n"
                    "bias_instability_tau_min_s = 10\nbias_instability_tau_max_s = 1e5\n"
                    "bias_gm_sigma_dps = 0.02\nbias_gm_tau_s = 50\nbias_rw_dps_per_sqrt_s = 1e-4\n"
-                   "quantisation_lsb_dps = 0.07326\n", p).ok);
+                   "quantisation_lsb_dps = 0.07326\n",
+                   p)
+                  .ok);
   const SimErrorModelParams& e = p.sim.error_model;
   EXPECT_EQ(e.turn_on_bias_sigma_dps, 0.3);
   EXPECT_EQ(e.bias_instability_tau_max_s, 1e5);
@@ -92,8 +96,8 @@ TEST(SimConfig, FlightFilterAllanKeys) {
   Params p;
   EXPECT_EQ(p.filter.flight.bias_gm_sigma_dps, 0.04);  // the default sensor (ADIS16350 class)
   EXPECT_EQ(p.filter.flight.bias_rw_dps_per_sqrt_s, 5e-4);
-  ASSERT_TRUE(load("[filter.flight]\nbias_gm_sigma_dps = 0.024\nbias_gm_tau_s = 73\nbias_rw_dps_per_sqrt_s = 5e-4\n",
-                   p).ok);
+  ASSERT_TRUE(
+      load("[filter.flight]\nbias_gm_sigma_dps = 0.024\nbias_gm_tau_s = 73\nbias_rw_dps_per_sqrt_s = 5e-4\n", p).ok);
   EXPECT_EQ(p.filter.flight.bias_gm_sigma_dps, 0.024);
   EXPECT_EQ(p.filter.flight.bias_gm_tau_s, 73.0);
   EXPECT_EQ(p.filter.flight.bias_rw_dps_per_sqrt_s, 5e-4);
@@ -107,10 +111,10 @@ TEST(SimConfig, ShippedDefaultsDocumentEveryNewKeyWithItsDefault) {
   std::stringstream ss;
   ss << f.rdbuf();
   const std::string text = ss.str();
-  for (const char* key : {"[sim.dynamics]", "model = \"paper\"", "dispersion_sigma_dps", "staging_jitter_s",
-                          "preset = \"paper\"", "turn_on_bias_sigma_dps", "bias_instability_dps",
-                          "bias_instability_tau_min_s", "bias_instability_tau_max_s", "quantisation_lsb_dps",
-                          "bias_gm_sigma_dps", "bias_gm_tau_s", "bias_rw_dps_per_sqrt_s"}) {
+  for (const char* key :
+       {"[sim.dynamics]", "model = \"paper\"", "dispersion_sigma_dps", "staging_jitter_s", "preset = \"paper\"",
+        "turn_on_bias_sigma_dps", "bias_instability_dps", "bias_instability_tau_min_s", "bias_instability_tau_max_s",
+        "quantisation_lsb_dps", "bias_gm_sigma_dps", "bias_gm_tau_s", "bias_rw_dps_per_sqrt_s"}) {
     EXPECT_NE(text.find(key), std::string::npos) << key;
   }
   Params p, d;

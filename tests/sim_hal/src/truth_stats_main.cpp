@@ -23,7 +23,10 @@ constexpr double kT = 0.04;
 
 struct MinMax {
   double lo = INFINITY, hi = -INFINITY;
-  void add(double v) { lo = std::min(lo, v); hi = std::max(hi, v); }
+  void add(double v) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
   std::string str(const char* f = "%.3g") const {
     char b[80];
     char fmt[40];
@@ -80,8 +83,14 @@ void profile_lines(const VehicleDynamics& v, const Flight& f, std::vector<MinMax
       double s = 0, n = 0, s1 = 0, n1 = 0;
       for (std::size_t k = 0; k < f.truth.size(); ++k) {
         const double t = t_of(k), q = v.programme().rate_dps(t).z();
-        if (t >= 60 && t <= 100) { s += q; ++n; }
-        if (t < v.timeline().stage_start_s[1]) { s1 += q; ++n1; }
+        if (t >= 60 && t <= 100) {
+          s += q;
+          ++n;
+        }
+        if (t < v.timeline().stage_start_s[1]) {
+          s1 += q;
+          ++n1;
+        }
       }
       mm[2].add(s / n);
       mm[3].add(s1 / n1);
@@ -112,7 +121,8 @@ void profile_lines(const VehicleDynamics& v, const Flight& f, std::vector<MinMax
       break;
     case DynamicsModel::kGust:
     case DynamicsModel::kRollProgramme: {
-      const int axis_lo = v.model() == DynamicsModel::kGust ? 1 : 0, axis_hi = v.model() == DynamicsModel::kGust ? 2 : 0;
+      const int axis_lo = v.model() == DynamicsModel::kGust ? 1 : 0,
+                axis_hi = v.model() == DynamicsModel::kGust ? 2 : 0;
       for (int a = axis_lo; a <= axis_hi; ++a) {
         double first = -1, last = -1, peak = 0;
         for (std::size_t k = 0; k < f.dev.size(); ++k) {
@@ -129,8 +139,7 @@ void profile_lines(const VehicleDynamics& v, const Flight& f, std::vector<MinMax
       }
       break;
     }
-    default:
-      break;
+    default: break;
   }
 }
 
@@ -180,8 +189,7 @@ void print_profile(DynamicsModel m, const std::vector<MinMax>& mm) {
       line(m == DynamicsModel::kGust ? "gust length [s] (2-10)" : "roll length [s] (5-20)", mm[2]);
       line(m == DynamicsModel::kGust ? "gust peak [deg/s] (0.1-0.5)" : "roll rate [deg/s] (1-5)", mm[3]);
       break;
-    default:
-      break;
+    default: break;
   }
 }
 
@@ -209,8 +217,8 @@ void model_stats(DynamicsModel model, std::uint32_t runs, std::uint64_t seed) {
   }
   std::printf("%-15s", to_string(model));
   for (int a = 0; a < 3; ++a) {
-    std::printf("  %c: %.4f / %.4f / %.4f / %.4f", "xyz"[a], std::sqrt(sum_t2[a] / static_cast<double>(n)), std::sqrt(sum_d2[a] / static_cast<double>(n)),
-                pct(absdev[a], 0.99), mx[a]);
+    std::printf("  %c: %.4f / %.4f / %.4f / %.4f", "xyz"[a], std::sqrt(sum_t2[a] / static_cast<double>(n)),
+                std::sqrt(sum_d2[a] / static_cast<double>(n)), pct(absdev[a], 0.99), mx[a]);
   }
   std::printf("\n");
   print_profile(model, mm);
@@ -249,9 +257,10 @@ void gyro_stats(std::uint32_t runs, std::uint64_t seed) {
   };
   std::vector<double> a100;
   for (double x : d100) a100.push_back(std::abs(x));
-  std::printf("gyro preset adis16350 (%u runs, x axis): change between consecutive 100-s means of the in-run bias: "
-              "RMS %.4f deg/s, p95 |.| %.4f; lift-off to end of flight (10-s means): RMS %.4f; turn-on bias RMS %.3f\n",
-              runs, rms(d100), pct(a100, 0.95), rms(dflight), rms(turn_on));
+  std::printf(
+      "gyro preset adis16350 (%u runs, x axis): change between consecutive 100-s means of the in-run bias: "
+      "RMS %.4f deg/s, p95 |.| %.4f; lift-off to end of flight (10-s means): RMS %.4f; turn-on bias RMS %.3f\n",
+      runs, rms(d100), pct(a100, 0.95), rms(dflight), rms(turn_on));
 }
 
 }  // namespace
@@ -267,8 +276,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   std::printf("bins-truth-stats: %u runs per model, seed %llu, flight 0-1029 s at 25 Hz (paper program)\n", runs,
               static_cast<unsigned long long>(seed));
-  std::printf("per axis: truth RMS / RMS of (truth - program) / p99 |truth - program| / max, deg/s; "
-              "then observed ranges (min .. max over runs), the issue's range in brackets\n");
+  std::printf(
+      "per axis: truth RMS / RMS of (truth - program) / p99 |truth - program| / max, deg/s; "
+      "then observed ranges (min .. max over runs), the issue's range in brackets\n");
   for (std::size_t i = 0; i < kDynamicsModelNames.size(); ++i) {
     if (!only.empty() && only != kDynamicsModelNames[i]) continue;
     model_stats(static_cast<DynamicsModel>(i), runs, seed);

@@ -110,7 +110,10 @@ TEST(VehicleDynamics, GravityTurnRiseKickTurnAndUpperStages) {
       EXPECT_LE(q, 1e-12) << "pitch-over only";
       EXPECT_GE(q, g.kick_rate_dps - 1e-9) << "never steeper than the kick";
       if (t > 0.0) max_dq = std::max(max_dq, std::abs(q - prev) / kT);
-      if (t >= 60.0 && t <= 100.0) { sum_60_100 += q; ++n_60_100; }
+      if (t >= 60.0 && t <= 100.0) {
+        sum_60_100 += q;
+        ++n_60_100;
+      }
       prev = q;
     }
     EXPECT_LE(max_dq, 0.31) << "smooth: at most the kick's 0.3 deg/s^2";
@@ -185,8 +188,8 @@ TEST(VehicleDynamics, SeparationTipOffsAndRecapture) {
       const EventsPart::TipOff& e = ev.tipoff(i);
       const bool fairing = i == 2;
       // The rate right after the event minus the nominal: the tip-off itself.
-      const Vec3 jump = v.rate_dps(e.t0) - p.nominal_rate_dps(e.t0) -
-                        (v.rate_dps(e.t0 - 1e-9) - p.nominal_rate_dps(e.t0 - 1e-9));
+      const Vec3 jump =
+          v.rate_dps(e.t0) - p.nominal_rate_dps(e.t0) - (v.rate_dps(e.t0 - 1e-9) - p.nominal_rate_dps(e.t0 - 1e-9));
       for (int a = 0; a < 3; ++a) {
         const double lo = fairing ? 0.05 : a == 0 ? 0.5 : 0.2, hi = fairing ? 0.3 : a == 0 ? 3.0 : 2.0;
         EXPECT_GE(std::abs(jump[a]), lo - 1e-9);
@@ -195,7 +198,8 @@ TEST(VehicleDynamics, SeparationTipOffsAndRecapture) {
         EXPECT_LE(3.0 * e.tau_s[a], 5.0);
         // Recaptured: within 5 % of the tip-off once its recapture time has passed.
         const double t_r = e.t0 + 3.0 * e.tau_s[a];
-        EXPECT_LE(std::abs(v.rate_dps(t_r + 1e-6)[a] - p.nominal_rate_dps(t_r)[a]), 0.05 * std::abs(e.amp_dps[a]) + 1e-9);
+        EXPECT_LE(std::abs(v.rate_dps(t_r + 1e-6)[a] - p.nominal_rate_dps(t_r)[a]),
+                  0.05 * std::abs(e.amp_dps[a]) + 1e-9);
       }
     }
   }

@@ -59,12 +59,18 @@ bool typed(Message m, const std::uint8_t* d, std::size_t n, DecodeStatus& st, Li
   switch (m) {
     case Message::kGyro: {
       GyroPayload p;
-      if ((st = decode_gyro(d, n, p)) == DecodeStatus::kOk) { xyz(l, kGyro, p.rate_dps); l.uint("GyroSeq", p.seq); }
+      if ((st = decode_gyro(d, n, p)) == DecodeStatus::kOk) {
+        xyz(l, kGyro, p.rate_dps);
+        l.uint("GyroSeq", p.seq);
+      }
       return true;
     }
     case Message::kRate: {
       EstimatePayload p;
-      if ((st = decode_rate(d, n, p)) == DecodeStatus::kOk) { xyz(l, kRate, p.rate_dps); l.uint("RateCounter", p.counter); }
+      if ((st = decode_rate(d, n, p)) == DecodeStatus::kOk) {
+        xyz(l, kRate, p.rate_dps);
+        l.uint("RateCounter", p.counter);
+      }
       return true;
     }
     case Message::kSigma: {
@@ -108,8 +114,14 @@ bool typed(Message m, const std::uint8_t* d, std::size_t n, DecodeStatus& st, Li
 // Through the signal tables: length and CRC checked as the codec does.
 void table(const MessageDef& def, const std::uint8_t* d, std::size_t n, DecodeStatus& st, Line& l) {
   st = DecodeStatus::kOk;
-  if (n != def.dlc) { st = DecodeStatus::kBadLength; return; }
-  if (def.data_id != 0 && crc8(def.data_id, d, n - 1) != d[n - 1]) { st = DecodeStatus::kBadCrc; return; }
+  if (n != def.dlc) {
+    st = DecodeStatus::kBadLength;
+    return;
+  }
+  if (def.data_id != 0 && crc8(def.data_id, d, n - 1) != d[n - 1]) {
+    st = DecodeStatus::kBadCrc;
+    return;
+  }
   // The CRC (the last byte, as the codec places it) is the verdict checked
   // above, not a value: as the typed path.
   const std::size_t crc_bit = 8 * (n - 1);

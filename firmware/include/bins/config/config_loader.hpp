@@ -20,7 +20,7 @@ ConfigResult load_config_file(const std::string& path, Params& out);
 // this text, as dotted paths (config::ErrorSink). A section read only when
 // present ([program], [visibility], [gpio]) or an array of tables that the
 // text lacks is asked for by its name alone.
-ConfigResult load_config_string(const std::string& toml_text, const std::string& source_name,
-                                Params& out, std::vector<std::string>* keys_looked_up = nullptr);
+ConfigResult load_config_string(const std::string& toml_text, const std::string& source_name, Params& out,
+                                std::vector<std::string>* keys_looked_up = nullptr);
 
 }  // namespace bins

@@ -17,23 +17,23 @@
 namespace bins {
 
 struct ExecutiveParams {
-  double period_s = 0.04;               // loop period (25 Hz)
-  std::uint32_t max_samples_per_tick = 8;   // bound on the per-tick drain
+  double period_s = 0.04;                  // loop period (25 Hz)
+  std::uint32_t max_samples_per_tick = 8;  // bound on the per-tick drain
   std::uint32_t max_commands_per_tick = 4;
   std::uint32_t silence_limit_samples = 5;  // missed samples -> DEGRADED
   std::uint32_t reject_limit_samples = 10;  // consecutive rejections -> DEGRADED
   std::uint32_t recover_good_samples = 3;   // good samples to leave DEGRADED
-  double max_abs_rate_dps = 300.0;      // samples beyond this are invalid (sensor range)
-  double liftoff_time_s = -1.0;         // >= 0: time-based lift-off trigger (from start)
-  bool liftoff_from_discrete = true;    // lift-off discrete input is honoured
-  bool liftoff_from_command = true;     // lift-off CAN command is honoured
-  double warn_interval_s = 1.0;         // throttle: at most one warning per class per interval
+  double max_abs_rate_dps = 300.0;          // samples beyond this are invalid (sensor range)
+  double liftoff_time_s = -1.0;             // >= 0: time-based lift-off trigger (from start)
+  bool liftoff_from_discrete = true;        // lift-off discrete input is honoured
+  bool liftoff_from_command = true;         // lift-off CAN command is honoured
+  double warn_interval_s = 1.0;             // throttle: at most one warning per class per interval
   // Phase lock of the tick grid to the sensor (executive/phase_lock.hpp), used
   // when the gyro input is wired with a SampleWait.
   bool phase_lock = true;
-  double phase_margin_s = -0.001;       // target deadline relative to the sample (-: before it)
-  double sample_wait_s = 0.015;         // capture window after the deadline (< period_s)
-  double phase_gain = 0.3;              // tracking gain (acquisition takes the first error whole)
+  double phase_margin_s = -0.001;  // target deadline relative to the sample (-: before it)
+  double sample_wait_s = 0.015;    // capture window after the deadline (< period_s)
+  double phase_gain = 0.3;         // tracking gain (acquisition takes the first error whole)
   bool operator==(const ExecutiveParams&) const = default;
 };
 
@@ -54,9 +54,7 @@ enum class DynamicsModel : std::uint8_t {
 };
 inline constexpr std::array<std::string_view, 8> kDynamicsModelNames{
     "paper", "dispersed", "gravity-turn", "oscillation", "separation", "gust", "roll-programme", "combined"};
-inline const char* to_string(DynamicsModel m) {
-  return kDynamicsModelNames[static_cast<std::size_t>(m)].data();
-}
+inline const char* to_string(DynamicsModel m) { return kDynamicsModelNames[static_cast<std::size_t>(m)].data(); }
 
 struct SimDynamicsParams {
   DynamicsModel model = DynamicsModel::kPaper;
@@ -64,7 +62,7 @@ struct SimDynamicsParams {
   // per axis (sigma truncated at 3 sigma), staging times + U(-jitter, jitter).
   double dispersion_sigma_dps = 0.05;
   double dispersion_fraction = 0.3;
-  double staging_jitter_s = 3.0;        // dispersed, gravity-turn, combined
+  double staging_jitter_s = 3.0;  // dispersed, gravity-turn, combined
   bool operator==(const SimDynamicsParams&) const = default;
 };
 
@@ -72,12 +70,12 @@ struct SimDynamicsParams {
 // Table 2) and the realistic extensions. Owned by sim_hal but kept here so one
 // TOML file configures a run.
 struct SimParams {
-  double pad_s = 60.0;                  // pad phase before lift-off
+  double pad_s = 60.0;  // pad phase before lift-off
   std::uint64_t seed = 1;
-  double duration_s = 0.0;              // 0: pad + program end
-  Vec3 earth_rate_dps = Vec3::Zero();   // true rate on the pad
-  SimErrorModelParams error_model{};    // estimation/filter_params.hpp
-  SimDynamicsParams dynamics{};         // [sim.dynamics]
+  double duration_s = 0.0;             // 0: pad + program end
+  Vec3 earth_rate_dps = Vec3::Zero();  // true rate on the pad
+  SimErrorModelParams error_model{};   // estimation/filter_params.hpp
+  SimDynamicsParams dynamics{};        // [sim.dynamics]
   bool operator==(const SimParams&) const = default;
 };
 
@@ -87,10 +85,10 @@ struct Params {
   GyroCalibration calibration{};
   ExecutiveParams executive{};
   SimParams sim{};
-  protocol::CanParams can{};            // [can] (protocol/can_params.hpp)
-  protocol::RuntimeParams runtime{};    // [runtime] (protocol/can_params.hpp)
+  protocol::CanParams can{};                  // [can] (protocol/can_params.hpp)
+  protocol::RuntimeParams runtime{};          // [runtime] (protocol/can_params.hpp)
   visibility::VisibilityParams visibility{};  // [visibility] (visibility/flag_source.hpp)
-  hal_linux::GpioParams gpio{};         // [gpio] (hal/gpio_params.hpp; used by bins-fw's libgpiod backend)
+  hal_linux::GpioParams gpio{};               // [gpio] (hal/gpio_params.hpp; used by bins-fw's libgpiod backend)
   // Memberwise, every block: tests/firmware/config compares the shipped
   // default.toml with the built-in defaults through it.
   bool operator==(const Params&) const = default;

@@ -17,7 +17,7 @@ namespace toml {
 inline namespace v3 {
 class table;
 class node;
-}
+}  // namespace v3
 }  // namespace toml
 
 namespace bins::config {

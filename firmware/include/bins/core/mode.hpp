@@ -51,18 +51,15 @@ static_assert(kNumHealthBits <= kHealthWireBits, "every health bit must fit the 
 constexpr std::uint32_t health_mask(HealthBit b) { return 1u << static_cast<std::uint32_t>(b); }
 
 // Bits that make the "healthy" discrete output go low.
-inline constexpr std::uint32_t kHealthFaultMask =
-    health_mask(kHealthSensorSilent) | health_mask(kHealthRejecting) |
-    health_mask(kHealthBusDown) | health_mask(kHealthFilterFault) |
-    health_mask(kHealthSlip) | health_mask(kHealthOverrun);
+inline constexpr std::uint32_t kHealthFaultMask = health_mask(kHealthSensorSilent) | health_mask(kHealthRejecting) |
+                                                  health_mask(kHealthBusDown) | health_mask(kHealthFilterFault) |
+                                                  health_mask(kHealthSlip) | health_mask(kHealthOverrun);
 
 constexpr const char* health_bit_name(std::uint32_t bit) {
   constexpr const char* kNames[kNumHealthBits] = {
-      "sensor_silent", "rejecting",       "outlier_rejected", "sequence_error",
-      "transport_error", "overrun",       "slip",             "tx_error",
-      "bus_down",      "filter_reopened", "not_aligned",      "schedule_stale",
-      "invalid_sample", "filter_fault",   "dropped_frames",   "tle_stale",
-      "manoeuvre"};
+      "sensor_silent",  "rejecting",    "outlier_rejected", "sequence_error",  "transport_error", "overrun",
+      "slip",           "tx_error",     "bus_down",         "filter_reopened", "not_aligned",     "schedule_stale",
+      "invalid_sample", "filter_fault", "dropped_frames",   "tle_stale",       "manoeuvre"};
   return bit < kNumHealthBits ? kNames[bit] : "?";
 }
 

@@ -11,10 +11,10 @@ namespace bins {
 
 template <class S>
 struct NumberSpec {
-  const char* key;         // TOML key inside the module's table
-  double S::* field;       // the struct member it sets
-  double lo, hi;           // inclusive range
-  const char* doc;         // unit and meaning, one line
+  const char* key;   // TOML key inside the module's table
+  double S::*field;  // the struct member it sets
+  double lo, hi;     // inclusive range
+  const char* doc;   // unit and meaning, one line
 };
 
 // True when every field of `p` named in `specs` is finite and in its range;

@@ -26,7 +26,7 @@ struct PaperFilterParams {
   double initial_variance_dps2 = 0.225e-3;  // p0
   Vec3 initial_rate_dps = Vec3::Zero();     // x(0)
   MeasurementMatrix measurement_matrix = MeasurementMatrix::kIdentity;
-  bool restart_at_stage = true;             // x <- program rate, P <- P0 at each stage start
+  bool restart_at_stage = true;                         // x <- program rate, P <- P0 at each stage start
   PaperFilterStart start = PaperFilterStart::kPowerOn;  // when the paper filter begins
   bool operator==(const PaperFilterParams&) const = default;
 };
@@ -48,18 +48,18 @@ inline constexpr int kFlightModels = 3;
 // Ranges: kFlightFilterNumbers below (the one declaration).
 struct FlightFilterParams {
   // Sensor
-  double measurement_noise_dps2 = 0.04;      // white noise variance per sample (angle random walk N^2 / T)
-  double turn_on_bias_sigma_dps = 0.5;       // pad prior on the turn-on bias
-  double bias_rw_dps_per_sqrt_s = 5e-4;      // bias random walk K (on the pad; in flight within the GM)
-  double bias_gm_sigma_dps = 0.04;           // in-run bias wander in flight: Gauss-Markov 1-sigma
-  double bias_gm_tau_s = 100.0;              // ... and correlation time
-  double drift_sigma_deg_per_sqrt_s = 0.0;   // prior on the paper's domega/sqrt(t) coefficient (0: none)
-  double drift_time_floor_s = 0.04;          // 1/sqrt(t) uses max(t, floor)
+  double measurement_noise_dps2 = 0.04;     // white noise variance per sample (angle random walk N^2 / T)
+  double turn_on_bias_sigma_dps = 0.5;      // pad prior on the turn-on bias
+  double bias_rw_dps_per_sqrt_s = 5e-4;     // bias random walk K (on the pad; in flight within the GM)
+  double bias_gm_sigma_dps = 0.04;          // in-run bias wander in flight: Gauss-Markov 1-sigma
+  double bias_gm_tau_s = 100.0;             // ... and correlation time
+  double drift_sigma_deg_per_sqrt_s = 0.0;  // prior on the paper's domega/sqrt(t) coefficient (0: none)
+  double drift_time_floor_s = 0.04;         // 1/sqrt(t) uses max(t, floor)
   DriftTimeOrigin drift_time_origin = DriftTimeOrigin::kLiftoff;  // t of the drift term (as the sim's)
-  double scale_factor_sigma = 0.01;          // residual scale factor after calibration (consider)
+  double scale_factor_sigma = 0.01;                               // residual scale factor after calibration (consider)
   double misalignment_sigma_rad = 0.25 * 3.14159265358979323846 / 180.0;  // residual misalignment (consider)
   // Vehicle: rate random walk per sample and stay probability of each model
-  double quiet_rate_noise_dps2 = 1e-12;      // follows the programme
+  double quiet_rate_noise_dps2 = 1e-12;  // follows the programme
   // Turn walk and quiet stay measured with tests/sim_hal/app/acceptance.py (200
   // runs): a turn walk of 3e-4 left gravity-turn z overconfident (NEES 2.08 > 2),
   // a quiet stay of 0.99995 inflated sigma on quiet flight (paper gyro: settled
@@ -69,59 +69,58 @@ struct FlightFilterParams {
   double quiet_stay_probability = 0.999965;  // a manoeuvre onset about every 1,100 s per axis
   double turn_stay_probability = 0.995;
   double kick_stay_probability = 0.99;
-  double stage_step_sigma_dps = 0.03;        // programme event: 1-sigma added to every axis' rate
-  double stage_step_fraction = 0.2;           // ... plus this fraction of |nominal step| per axis
-  double manoeuvre_probability = 0.5;        // manoeuvre() when P(not quiet) exceeds this on an axis
+  double stage_step_sigma_dps = 0.03;  // programme event: 1-sigma added to every axis' rate
+  double stage_step_fraction = 0.2;    // ... plus this fraction of |nominal step| per axis
+  double manoeuvre_probability = 0.5;  // manoeuvre() when P(not quiet) exceeds this on an axis
   // Motion faster than any model follows at 25 Hz (bending modes, slosh):
   // 1-sigma added to the published rate's, weighted by P(not quiet).
   double manoeuvre_unmodelled_sigma_dps = 0.05;
   // Robustness
-  double gate_chi2 = 30.0;                   // 3-dof innovation gate
-  double persistent_gate_samples = 3.0;      // consecutive same-sign gated samples taken as real motion
-  double max_variance_dps2 = 100.0;          // covariance diagonal bound
-  double align_bias_sigma_dps = 0.01;        // aligned() once every bias 1-sigma is below this
-  Vec3 earth_rate_dps = Vec3::Zero();        // true rate on the pad (Earth-rate projection)
+  double gate_chi2 = 30.0;               // 3-dof innovation gate
+  double persistent_gate_samples = 3.0;  // consecutive same-sign gated samples taken as real motion
+  double max_variance_dps2 = 100.0;      // covariance diagonal bound
+  double align_bias_sigma_dps = 0.01;    // aligned() once every bias 1-sigma is below this
+  Vec3 earth_rate_dps = Vec3::Zero();    // true rate on the pad (Earth-rate projection)
   bool operator==(const FlightFilterParams&) const = default;
 };
 
 // The ranges of [filter.flight] (config loader, FlightFilter::configure, docs).
 inline constexpr NumberSpec<FlightFilterParams> kFlightFilterNumbers[] = {
-  {"measurement_noise_dps2", &FlightFilterParams::measurement_noise_dps2, 1e-8, 100.0,
-   "(deg/s)^2: white noise variance per sample"},
-  {"turn_on_bias_sigma_dps", &FlightFilterParams::turn_on_bias_sigma_dps, 1e-6, 10.0,
-   "deg/s: pad prior on the turn-on bias"},
-  {"bias_rw_dps_per_sqrt_s", &FlightFilterParams::bias_rw_dps_per_sqrt_s, 0.0, 0.1,
-   "deg/s/sqrt(s): bias random walk K"},
-  {"bias_gm_sigma_dps", &FlightFilterParams::bias_gm_sigma_dps, 0.0, 10.0,
-   "deg/s: in-flight bias wander, Gauss-Markov 1-sigma"},
-  {"bias_gm_tau_s", &FlightFilterParams::bias_gm_tau_s, 1.0, 1e6, "s: its correlation time"},
-  {"drift_sigma_deg_per_sqrt_s", &FlightFilterParams::drift_sigma_deg_per_sqrt_s, 0.0, 10.0,
-   "deg/sqrt(s): prior on the domega/sqrt(t) coefficient (0: not modelled)"},
-  {"drift_time_floor_s", &FlightFilterParams::drift_time_floor_s, 1e-6, 1e3, "s: floor of t in 1/sqrt(t)"},
-  {"scale_factor_sigma", &FlightFilterParams::scale_factor_sigma, 0.0, 0.5, "1: residual scale factor"},
-  {"misalignment_sigma_rad", &FlightFilterParams::misalignment_sigma_rad, 0.0, 0.5,
-   "rad: residual misalignment"},
-  {"quiet_rate_noise_dps2", &FlightFilterParams::quiet_rate_noise_dps2, 0.0, 1.0,
-   "(deg/s)^2 per sample: quiet model's rate random walk"},
-  {"turn_rate_noise_dps2", &FlightFilterParams::turn_rate_noise_dps2, 0.0, 1.0, "(deg/s)^2 per sample: turn model"},
-  {"kick_rate_noise_dps2", &FlightFilterParams::kick_rate_noise_dps2, 0.0, 10.0, "(deg/s)^2 per sample: kick model"},
-  {"quiet_stay_probability", &FlightFilterParams::quiet_stay_probability, 0.5, 1.0, "1: per sample"},
-  {"turn_stay_probability", &FlightFilterParams::turn_stay_probability, 0.5, 1.0, "1: per sample"},
-  {"kick_stay_probability", &FlightFilterParams::kick_stay_probability, 0.5, 1.0, "1: per sample"},
-  {"stage_step_sigma_dps", &FlightFilterParams::stage_step_sigma_dps, 0.0, 100.0,
-   "deg/s: rate 1-sigma added at each programme event"},
-  {"stage_step_fraction", &FlightFilterParams::stage_step_fraction, 0.0, 10.0,
-   "1: plus this fraction of |nominal step|"},
-  {"manoeuvre_probability", &FlightFilterParams::manoeuvre_probability, 0.0, 1.0,
-   "1: manoeuvre flag threshold on P(not quiet)"},
-  {"manoeuvre_unmodelled_sigma_dps", &FlightFilterParams::manoeuvre_unmodelled_sigma_dps, 0.0, 1.0,
-   "deg/s: unmodelled fast motion, added to sigma by P(not quiet)"},
-  {"gate_chi2", &FlightFilterParams::gate_chi2, 1.0, 1e6, "1: 3-dof chi-square innovation gate"},
-  {"persistent_gate_samples", &FlightFilterParams::persistent_gate_samples, 2.0, 100.0,
-   "samples: consecutive same-sign gated samples taken as real motion (integer)"},
-  {"max_variance_dps2", &FlightFilterParams::max_variance_dps2, 1e-6, 1e6, "(deg/s)^2: covariance diagonal bound"},
-  {"align_bias_sigma_dps", &FlightFilterParams::align_bias_sigma_dps, 0.0, 10.0,
-   "deg/s: aligned once every bias 1-sigma is below this"},
+    {"measurement_noise_dps2", &FlightFilterParams::measurement_noise_dps2, 1e-8, 100.0,
+     "(deg/s)^2: white noise variance per sample"},
+    {"turn_on_bias_sigma_dps", &FlightFilterParams::turn_on_bias_sigma_dps, 1e-6, 10.0,
+     "deg/s: pad prior on the turn-on bias"},
+    {"bias_rw_dps_per_sqrt_s", &FlightFilterParams::bias_rw_dps_per_sqrt_s, 0.0, 0.1,
+     "deg/s/sqrt(s): bias random walk K"},
+    {"bias_gm_sigma_dps", &FlightFilterParams::bias_gm_sigma_dps, 0.0, 10.0,
+     "deg/s: in-flight bias wander, Gauss-Markov 1-sigma"},
+    {"bias_gm_tau_s", &FlightFilterParams::bias_gm_tau_s, 1.0, 1e6, "s: its correlation time"},
+    {"drift_sigma_deg_per_sqrt_s", &FlightFilterParams::drift_sigma_deg_per_sqrt_s, 0.0, 10.0,
+     "deg/sqrt(s): prior on the domega/sqrt(t) coefficient (0: not modelled)"},
+    {"drift_time_floor_s", &FlightFilterParams::drift_time_floor_s, 1e-6, 1e3, "s: floor of t in 1/sqrt(t)"},
+    {"scale_factor_sigma", &FlightFilterParams::scale_factor_sigma, 0.0, 0.5, "1: residual scale factor"},
+    {"misalignment_sigma_rad", &FlightFilterParams::misalignment_sigma_rad, 0.0, 0.5, "rad: residual misalignment"},
+    {"quiet_rate_noise_dps2", &FlightFilterParams::quiet_rate_noise_dps2, 0.0, 1.0,
+     "(deg/s)^2 per sample: quiet model's rate random walk"},
+    {"turn_rate_noise_dps2", &FlightFilterParams::turn_rate_noise_dps2, 0.0, 1.0, "(deg/s)^2 per sample: turn model"},
+    {"kick_rate_noise_dps2", &FlightFilterParams::kick_rate_noise_dps2, 0.0, 10.0, "(deg/s)^2 per sample: kick model"},
+    {"quiet_stay_probability", &FlightFilterParams::quiet_stay_probability, 0.5, 1.0, "1: per sample"},
+    {"turn_stay_probability", &FlightFilterParams::turn_stay_probability, 0.5, 1.0, "1: per sample"},
+    {"kick_stay_probability", &FlightFilterParams::kick_stay_probability, 0.5, 1.0, "1: per sample"},
+    {"stage_step_sigma_dps", &FlightFilterParams::stage_step_sigma_dps, 0.0, 100.0,
+     "deg/s: rate 1-sigma added at each programme event"},
+    {"stage_step_fraction", &FlightFilterParams::stage_step_fraction, 0.0, 10.0,
+     "1: plus this fraction of |nominal step|"},
+    {"manoeuvre_probability", &FlightFilterParams::manoeuvre_probability, 0.0, 1.0,
+     "1: manoeuvre flag threshold on P(not quiet)"},
+    {"manoeuvre_unmodelled_sigma_dps", &FlightFilterParams::manoeuvre_unmodelled_sigma_dps, 0.0, 1.0,
+     "deg/s: unmodelled fast motion, added to sigma by P(not quiet)"},
+    {"gate_chi2", &FlightFilterParams::gate_chi2, 1.0, 1e6, "1: 3-dof chi-square innovation gate"},
+    {"persistent_gate_samples", &FlightFilterParams::persistent_gate_samples, 2.0, 100.0,
+     "samples: consecutive same-sign gated samples taken as real motion (integer)"},
+    {"max_variance_dps2", &FlightFilterParams::max_variance_dps2, 1e-6, 1e6, "(deg/s)^2: covariance diagonal bound"},
+    {"align_bias_sigma_dps", &FlightFilterParams::align_bias_sigma_dps, 0.0, 10.0,
+     "deg/s: aligned once every bias 1-sigma is below this"},
 };
 
 struct FilterParams {
@@ -140,7 +139,6 @@ struct GyroCalibration {
   bool operator==(const GyroCalibration&) const = default;
 };
 
-
 // [sim.error_model] preset: the base every other key of the table overrides.
 enum class ErrorModelPreset : std::uint8_t {
   kPaper = 0,      // eq. 3-4, Table 2 as the paper reads them (the defaults below)
@@ -152,15 +150,16 @@ enum class ErrorModelPreset : std::uint8_t {
 // off by default); sim_hal/README.md maps them to the Allan-deviation figures
 // of a data sheet and gives the sources of the preset.
 struct SimErrorModelParams {
-  double scale_factor_sigma = 0.01;           // dmu_i, 1-sigma, dimensionless
-  double misalignment_sigma_deg = 0.25;       // dalpha_ij, 1-sigma
+  double scale_factor_sigma = 0.01;                      // dmu_i, 1-sigma, dimensionless
+  double misalignment_sigma_deg = 0.25;                  // dalpha_ij, 1-sigma
   AngleUnits misalignment_units = AngleUnits::kRadians;  // how 0.25 deg enters H0
-  double bias_sigma_dps = 0.015;              // Domega_i, 1-sigma
-  double random_drift_deg_per_sqrt_h = 4.2;   // domega_i (term domega/sqrt(t))
-  DriftTimeOrigin drift_time_origin = DriftTimeOrigin::kLiftoff;  // reproduces the paper (tests/firmware/estimation/INTERPRETATIONS.md)
-  double noise_sigma_dps = 0.2;               // r, white, per sample
-  double truth_process_noise_dps2 = 0.36e-13; // q of the truth random walk
-  bool truncate_at_3sigma = true;             // paper: "normally distributed within +-3 sigma"
+  double bias_sigma_dps = 0.015;                         // Domega_i, 1-sigma
+  double random_drift_deg_per_sqrt_h = 4.2;              // domega_i (term domega/sqrt(t))
+  DriftTimeOrigin drift_time_origin =
+      DriftTimeOrigin::kLiftoff;               // reproduces the paper (tests/firmware/estimation/INTERPRETATIONS.md)
+  double noise_sigma_dps = 0.2;                // r, white, per sample
+  double truth_process_noise_dps2 = 0.36e-13;  // q of the truth random walk
+  bool truncate_at_3sigma = true;              // paper: "normally distributed within +-3 sigma"
   // Not in the paper (whose truth flies the program exactly): each run draws,
   // per stage and axis, a constant offset of the true rate from the nominal
   // program, 1-sigma. 0 = the paper's truth. Drawn from its own stream, so

@@ -102,8 +102,7 @@ class FlightFilterProbe;  // tests: corrupts one model as a numerical fault woul
 class FlightFilter final : public RateFilter {
  public:
   FlightFilter();
-  FilterConfigStatus configure(const FlightFilterParams& p, const FlightProgram& program,
-                               const GyroCalibration& cal);
+  FilterConfigStatus configure(const FlightFilterParams& p, const FlightProgram& program, const GyroCalibration& cal);
 
   FilterKind kind() const override { return FilterKind::kFlight; }
   void reset() override;
@@ -142,7 +141,8 @@ class FlightFilter final : public RateFilter {
   void apply_event(int stage);
   void add_consider();
   // D: the drift coefficient is estimated (a third state per model).
-  template <bool D> StepResult step_models(const FilterInput& in);
+  template <bool D>
+  StepResult step_models(const FilterInput& in);
   template <bool D>
   bool reopen_for_motion(std::array<FlightInnovation, 2>& v, const double (&d2a)[3], const Vec3& zc, double hd);
   void finish_step(bool motion);
@@ -159,13 +159,13 @@ class FlightFilter final : public RateFilter {
   FlightProgram program_ = FlightProgram::paper2012();
   Mat3 cal_inv_ = Mat3::Identity();
   Vec3 cal_bias_ = Vec3::Zero();
-  std::array<double, kFlightModels> q_{};              // rate variance per sample, per model
-  std::array<double, kFlightModels> stay_{}, off_{};   // Markov chain: stay, and to each other model
+  std::array<double, kFlightModels> q_{};             // rate variance per sample, per model
+  std::array<double, kFlightModels> stay_{}, off_{};  // Markov chain: stay, and to each other model
   double gm_phi_ = 1.0, gm_q_ = 0.0, pad_bias_q_ = 0.0;
-  bool drift_ = false;                                 // the drift term is modelled
-  est_detail::Lanes unmodelled_var_{};                 // manoeuvre_unmodelled_sigma_dps^2
+  bool drift_ = false;                  // the drift term is modelled
+  est_detail::Lanes unmodelled_var_{};  // manoeuvre_unmodelled_sigma_dps^2
   FlightConsts consts_{};
-  std::array<FlightModels, 2> m_{};      // axes (x, y) and (z, spare)
+  std::array<FlightModels, 2> m_{};  // axes (x, y) and (z, spare)
   std::array<Axis, 3> ax_{};
   est_detail::StageTracker stages_{};
   Vec3 applied_nominal_ = Vec3::Zero();  // programme rate already applied to the state
@@ -174,10 +174,10 @@ class FlightFilter final : public RateFilter {
   bool reopened_ = false;
   bool manoeuvre_ = false;
   double last_d2_ = 0.0;
-  int gated_run_ = 0;                    // consecutive gated samples
-  int check_countdown_ = 1;              // samples to the next full covariance check
-  std::array<int, 3> gated_sign_{};      // signs of the run's large innovations (0: small)
-  std::array<double, 3> gated_nu_{};     // the run's last innovations (deg/s; 0: no run)
+  int gated_run_ = 0;                 // consecutive gated samples
+  int check_countdown_ = 1;           // samples to the next full covariance check
+  std::array<int, 3> gated_sign_{};   // signs of the run's large innovations (0: small)
+  std::array<double, 3> gated_nu_{};  // the run's last innovations (deg/s; 0: no run)
   FilterCounters counters_{};
 };
 

@@ -10,7 +10,7 @@
 namespace bins {
 
 struct ProgramStage {
-  double start_s = 0.0;  // time from lift-off, s (stage i ends where i+1 starts)
+  double start_s = 0.0;          // time from lift-off, s (stage i ends where i+1 starts)
   Vec3 rate_dps = Vec3::Zero();  // nominal rate, instrument axes, deg/s
   bool operator==(const ProgramStage&) const = default;
 };
@@ -49,9 +49,7 @@ struct FlightProgram {
     return i < 0 ? Vec3::Zero() : stages[static_cast<std::size_t>(i)].rate_dps;
   }
 
-  double stage_end_s(std::size_t i) const {
-    return i + 1 < num_stages ? stages[i + 1].start_s : end_s;
-  }
+  double stage_end_s(std::size_t i) const { return i + 1 < num_stages ? stages[i + 1].start_s : end_s; }
   bool operator==(const FlightProgram&) const = default;
 };
 

@@ -31,8 +31,7 @@ class PaperFilter final : public RateFilter {
  public:
   PaperFilter();  // paper defaults, Table 1 program, identity calibration
   // Validates and applies; on error keeps the previous configuration.
-  FilterConfigStatus configure(const PaperFilterParams& p, const FlightProgram& program,
-                               const GyroCalibration& cal);
+  FilterConfigStatus configure(const PaperFilterParams& p, const FlightProgram& program, const GyroCalibration& cal);
 
   FilterKind kind() const override { return FilterKind::kPaper; }
   void reset() override;

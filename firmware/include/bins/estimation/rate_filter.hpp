@@ -28,7 +28,7 @@ struct FilterInput {
   double flight_time_s = 0.0;  // time from lift-off, s; meaningful only if in_flight
   bool in_flight = false;      // lift-off has happened
   bool has_measurement = true;
-  Vec3 z_dps = Vec3::Zero();   // measured rate (raw; calibration is the filter's job)
+  Vec3 z_dps = Vec3::Zero();  // measured rate (raw; calibration is the filter's job)
 };
 
 enum class StepResult : std::uint8_t {
@@ -43,9 +43,9 @@ struct FilterCounters {
   std::uint64_t accepted = 0;
   std::uint64_t rejected_invalid = 0;
   std::uint64_t rejected_gate = 0;
-  std::uint64_t reopenings = 0;         // covariance re-opened (stage restart / step detected)
-  std::uint64_t covariance_repairs = 0; // bounding/non-finite/negative-variance fixes
-  std::uint64_t manoeuvre_entries = 0;  // flight: times manoeuvre() became true
+  std::uint64_t reopenings = 0;          // covariance re-opened (stage restart / step detected)
+  std::uint64_t covariance_repairs = 0;  // bounding/non-finite/negative-variance fixes
+  std::uint64_t manoeuvre_entries = 0;   // flight: times manoeuvre() became true
 };
 
 class RateFilter {

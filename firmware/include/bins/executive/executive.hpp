@@ -74,44 +74,42 @@ class SampleObserver {
 
 struct ExecutiveCounters {
   std::uint64_t ticks = 0;
-  std::uint64_t slips = 0;            // deadlines missed (ticks skipped)
-  std::uint64_t overruns = 0;         // cycles longer than the period
-  std::uint64_t samples_received = 0; // everything the gyro input returned
+  std::uint64_t slips = 0;             // deadlines missed (ticks skipped)
+  std::uint64_t overruns = 0;          // cycles longer than the period
+  std::uint64_t samples_received = 0;  // everything the gyro input returned
   std::uint64_t samples_accepted = 0;
-  std::uint64_t rejected_invalid = 0; // non-finite / out of range
-  std::uint64_t rejected_gate = 0;    // filter innovation gate
+  std::uint64_t rejected_invalid = 0;   // non-finite / out of range
+  std::uint64_t rejected_gate = 0;      // filter innovation gate
   std::uint64_t rejected_sequence = 0;  // duplicate / out of order
-  std::uint64_t sequence_gaps = 0;    // samples missing by sequence number
-  std::uint64_t drain_limited = 0;    // ticks that left samples queued (bound hit)
+  std::uint64_t sequence_gaps = 0;      // samples missing by sequence number
+  std::uint64_t drain_limited = 0;      // ticks that left samples queued (bound hit)
   std::uint64_t silent_ticks = 0;
   std::uint64_t degraded_entries = 0;
   std::uint64_t publish_errors = 0;
-  std::uint64_t output_errors = 0;    // discrete write failures
-  std::uint64_t input_errors = 0;     // gyro/discrete/command read errors
+  std::uint64_t output_errors = 0;  // discrete write failures
+  std::uint64_t input_errors = 0;   // gyro/discrete/command read errors
   std::uint64_t commands_accepted = 0;
-  std::uint64_t commands_ignored = 0; // valid but not applicable (e.g. reset in flight)
+  std::uint64_t commands_ignored = 0;  // valid but not applicable (e.g. reset in flight)
   std::uint64_t warnings_suppressed = 0;
-  std::int64_t max_cycle_ns = 0;      // longest tick (wake-up to end of work)
-  std::int64_t max_lateness_ns = 0;   // worst wake-up lateness (at the deadline's wake-up)
+  std::int64_t max_cycle_ns = 0;     // longest tick (wake-up to end of work)
+  std::int64_t max_lateness_ns = 0;  // worst wake-up lateness (at the deadline's wake-up)
   std::int64_t last_lateness_ns = 0;
   std::int64_t last_capture_wait_ns = 0;  // time spent in this tick's capture window
   std::int64_t last_cycle_ns = 0;
-  std::uint64_t rejected_total() const {
-    return rejected_invalid + rejected_gate + rejected_sequence;
-  }
+  std::uint64_t rejected_total() const { return rejected_invalid + rejected_gate + rejected_sequence; }
 };
 
 struct ExecutiveWiring {
-  hal::Clock* clock = nullptr;            // required
-  hal::GyroInput* gyro = nullptr;         // required
-  hal::SampleWait* sample_wait = nullptr; // optional: capture window + phase lock (same input as gyro)
-  hal::EstimateOutput* output = nullptr;  // required
-  RateFilter* filter = nullptr;           // required
-  hal::CommandInput* commands = nullptr;  // optional
-  hal::DiscreteIo* discretes = nullptr;   // optional
-  FlagSource* flags = nullptr;            // optional
-  WarningSink* warnings = nullptr;        // optional
-  SampleObserver* observer = nullptr;     // optional
+  hal::Clock* clock = nullptr;             // required
+  hal::GyroInput* gyro = nullptr;          // required
+  hal::SampleWait* sample_wait = nullptr;  // optional: capture window + phase lock (same input as gyro)
+  hal::EstimateOutput* output = nullptr;   // required
+  RateFilter* filter = nullptr;            // required
+  hal::CommandInput* commands = nullptr;   // optional
+  hal::DiscreteIo* discretes = nullptr;    // optional
+  FlagSource* flags = nullptr;             // optional
+  WarningSink* warnings = nullptr;         // optional
+  SampleObserver* observer = nullptr;      // optional
 };
 
 enum class ExecStatus : std::uint8_t { kOk = 0, kNotWired = 1, kBadParams = 2, kNotStarted = 3 };
@@ -176,8 +174,8 @@ class Executive {
   PhaseLock lock_;
 
   Mode mode_ = Mode::kInit;
-  bool lifted_off_ = false;          // lift-off applied to the filter
-  bool liftoff_pending_ = false;     // lift-off known, waiting for the first sample at/after it
+  bool lifted_off_ = false;       // lift-off applied to the filter
+  bool liftoff_pending_ = false;  // lift-off known, waiting for the first sample at/after it
   hal::MonoNs liftoff_ns_ = 0;
   std::uint32_t liftoff_rises_seen_ = 0;
 
@@ -187,14 +185,14 @@ class Executive {
   bool have_seq_ = false;
   std::uint32_t last_seq_ = 0;
   hal::MonoNs last_sample_ns_ = 0;
-  std::uint32_t silent_run_ = 0;   // ticks in a row without any sample
-  std::uint32_t reject_run_ = 0;   // rejections in a row
-  std::uint32_t good_run_ = 0;     // accepted in a row
+  std::uint32_t silent_run_ = 0;  // ticks in a row without any sample
+  std::uint32_t reject_run_ = 0;  // rejections in a row
+  std::uint32_t good_run_ = 0;    // accepted in a row
   bool degraded_ = false;
   bool heartbeat_ = false;
 
-  std::uint32_t health_ = 0;       // this tick's bits
-  std::uint32_t sticky_ = 0;       // bits carried into the next tick (tx error, overrun)
+  std::uint32_t health_ = 0;        // this tick's bits
+  std::uint32_t sticky_ = 0;        // bits carried into the next tick (tx error, overrun)
   bool sample_this_tick_ = false;   // an accepted sample was folded in
   bool stepped_this_tick_ = false;  // the filter was stepped (predicted) this tick
   hal::MonoNs newest_sample_ns_ = 0;

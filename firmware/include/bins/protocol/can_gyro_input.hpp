@@ -55,6 +55,7 @@ class CanGyroInput final : public hal::GyroInput, public hal::SampleWait {
     explicit Commands(CanGyroInput& owner) : owner_(owner) {}
     hal::Status poll(hal::CommandEvent& out) override { return owner_.poll_command(out); }
     const hal::CommandInputCounters& counters() const override { return owner_.cmd_counters_; }
+
    private:
     CanGyroInput& owner_;
   };

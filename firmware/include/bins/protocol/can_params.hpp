@@ -27,7 +27,7 @@ namespace bins::protocol {
 inline constexpr std::size_t kIfNameMax = 15;  // IFNAMSIZ - 1
 
 struct CanParams {
-  std::array<char, kIfNameMax + 1> interface{'v', 'c', 'a', 'n', '0', '\0'};
+  std::array<char, kIfNameMax + 1> interface { 'v', 'c', 'a', 'n', '0', '\0' };
   std::uint32_t gyro_id = 0x100;
   std::uint32_t rate_id = 0x210;
   std::uint32_t sigma_id = 0x211;

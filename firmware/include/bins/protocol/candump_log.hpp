@@ -23,9 +23,9 @@
 namespace bins::protocol {
 
 struct CandumpRecord {
-  std::int64_t t_ns = 0;              // log timestamp, ns since the Unix epoch
-  std::array<char, 16> iface{};       // interface name, NUL-terminated
-  hal::CanFrame frame{};              // frame.t_ns = t_ns
+  std::int64_t t_ns = 0;         // log timestamp, ns since the Unix epoch
+  std::array<char, 16> iface{};  // interface name, NUL-terminated
+  hal::CanFrame frame{};         // frame.t_ns = t_ns
 };
 
 enum class CandumpLine : std::uint8_t { kFrame = 0, kBlank = 1, kUnsupported = 2, kBad = 3 };
@@ -53,16 +53,14 @@ struct CandumpGyro {
   std::int64_t liftoff_ns = -1;       // first valid lift-off command in the log, or -1
   hal::GyroInputCounters counters{};  // rejected frames (bad CRC/DLC, other ids, ...)
 };
-CandumpGyro gyro_from_candump(const char* data, std::size_t size, const std::string& source,
-                              const CanParams& params);
+CandumpGyro gyro_from_candump(const char* data, std::size_t size, const std::string& source, const CanParams& params);
 
 // Plays records as a hal::CanIface: each frame is returned once clock.now()
 // reaches its timestamp + offset_ns (frame.t_ns is shifted by the same offset).
 // send() accepts and counts everything. Records must outlive the object.
 class CandumpCanIface final : public hal::CanIface {
  public:
-  CandumpCanIface(hal::Clock& clock, const CandumpRecord* records, std::size_t n,
-                  std::int64_t offset_ns = 0)
+  CandumpCanIface(hal::Clock& clock, const CandumpRecord* records, std::size_t n, std::int64_t offset_ns = 0)
       : clock_(clock), r_(records), n_(n), offset_ns_(offset_ns) {}
   hal::Status receive(hal::CanFrame& out) override;
   hal::Status send(const hal::CanFrame& frame) override;

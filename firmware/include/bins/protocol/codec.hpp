@@ -22,13 +22,13 @@ namespace bins::protocol {
 
 struct SignalDef {
   const char* name;
-  std::uint8_t start_bit;   // LSB position (Intel)
-  std::uint8_t length;      // bits
+  std::uint8_t start_bit;  // LSB position (Intel)
+  std::uint8_t length;     // bits
   bool is_signed;
-  bool little_endian;       // always true in this protocol
+  bool little_endian;  // always true in this protocol
   double factor;
   double offset;
-  double min;               // physical range, DBC [min|max]
+  double min;  // physical range, DBC [min|max]
   double max;
 };
 
@@ -39,7 +39,7 @@ struct MessageDef {
   const char* name;
   std::uint32_t default_id;  // 11-bit; configurable (CanParams)
   std::uint8_t dlc;
-  std::uint8_t data_id;      // first byte fed to the CRC; 0: message has no CRC
+  std::uint8_t data_id;  // first byte fed to the CRC; 0: message has no CRC
   const SignalDef* signals;
   std::size_t num_signals;
 };
@@ -61,8 +61,8 @@ enum class DecodeStatus : std::uint8_t {
   kOk = 0,
   kBadLength = 1,  // DLC differs from the DBC's
   kBadCrc = 2,
-  kBadKey = 3,     // command key byte or inverted code wrong
-  kBadCode = 4,    // command code unknown
+  kBadKey = 3,   // command key byte or inverted code wrong
+  kBadCode = 4,  // command code unknown
 };
 
 inline constexpr std::size_t kMaxDlc = 8;
@@ -126,9 +126,9 @@ DecodeStatus decode_tick(const std::uint8_t* buf, std::size_t len, TickPayload& 
 // BinsStart, before the first tick's estimate and after every step of the
 // receive time base: the executive's time origin on the logger's time base.
 struct StartPayload {
-  std::uint64_t start_us = 0;      // us since the Unix epoch (52 bits)
-  std::uint8_t time_base = 0;      // receive time-base generation (3 bits)
-  bool exact = false;              // kernel stamps and a whole-us origin: the log replays exactly
+  std::uint64_t start_us = 0;  // us since the Unix epoch (52 bits)
+  std::uint8_t time_base = 0;  // receive time-base generation (3 bits)
+  bool exact = false;          // kernel stamps and a whole-us origin: the log replays exactly
 };
 std::size_t encode_start(const StartPayload& in, std::uint8_t* buf, std::size_t cap);
 DecodeStatus decode_start(const std::uint8_t* buf, std::size_t len, StartPayload& out);

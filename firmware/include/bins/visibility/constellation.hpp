@@ -30,15 +30,15 @@ struct GroupingTolerances {
 struct SatelliteInfo {
   Tle tle;
   Sgp4 sgp4;
-  std::uint16_t family = 0;   // plane family (index into families)
-  double raan_offset_rad = 0; // RAAN minus the family reference plane's RAAN, [0, 2pi)
+  std::uint16_t family = 0;    // plane family (index into families)
+  double raan_offset_rad = 0;  // RAAN minus the family reference plane's RAAN, [0, 2pi)
 };
 
 struct PlaneFamily {
   std::uint16_t reference_sat = 0;  // defines i, RAAN(t), e, a of the reference plane
   std::uint16_t planes = 0;
   std::uint16_t satellites = 0;
-  bool shifted = false;             // more than one plane: shift applies
+  bool shifted = false;  // more than one plane: shift applies
 };
 
 enum class AddStatus : std::uint8_t { kOk, kFull, kDuplicateName, kSgp4 };
@@ -53,7 +53,10 @@ class Constellation {
   const SatelliteInfo& sat(std::size_t i) const { return sats_[i]; }
   std::size_t family_count() const { return nfam_; }
   const PlaneFamily& family(std::size_t f) const { return fam_[f]; }
-  void clear() { n_ = 0; nfam_ = 0; }
+  void clear() {
+    n_ = 0;
+    nfam_ = 0;
+  }
 
  private:
   SatelliteInfo sats_[kMaxSatellites];
@@ -63,12 +66,12 @@ class Constellation {
 };
 
 struct WalkerParams {
-  std::uint32_t total = 24;       // T
-  std::uint32_t planes = 3;       // P (divides T)
-  std::uint32_t phasing = 1;      // F in [0, P-1]
-  double altitude_km = 1414.0;    // circular, above the WGS-72 equatorial radius
+  std::uint32_t total = 24;     // T
+  std::uint32_t planes = 3;     // P (divides T)
+  std::uint32_t phasing = 1;    // F in [0, P-1]
+  double altitude_km = 1414.0;  // circular, above the WGS-72 equatorial radius
   double inclination_deg = 52.0;
-  double epoch_unix_s = 0.0;      // UTC
+  double epoch_unix_s = 0.0;  // UTC
   std::uint32_t first_catalog = 80001;
   const char* name_prefix = "WALKER";
 };

@@ -73,8 +73,8 @@ inline constexpr std::size_t kMaxFlagEvents = 16384;  // flag changes per horizo
 inline constexpr double kSliceS = 3600.0;
 inline constexpr std::size_t kMaxTleFiles = 16;
 inline constexpr std::size_t kMaxTleTextBytes = std::size_t{256} * 1024;  // all files of one set together
-inline constexpr std::size_t kReadChunkBytes = std::size_t{16} * 1024;  // per read slice
-inline constexpr std::size_t kParsePerSlice = 16;            // TLEs per parse slice (~15 us each with SGP4 init)
+inline constexpr std::size_t kReadChunkBytes = std::size_t{16} * 1024;    // per read slice
+inline constexpr std::size_t kParsePerSlice = 16;  // TLEs per parse slice (~15 us each with SGP4 init)
 inline constexpr double kStaleWarnIntervalS = 600.0;
 inline constexpr double kReloadWarnIntervalS = 1.0;
 
@@ -94,11 +94,11 @@ struct VisibilityParams {
   std::vector<std::string> tle_files;
   std::vector<VisibilityStationParams> stations;
   std::vector<VisibilityFlagParams> flags;
-  double horizon_h = 24.0;            // [1, 168]
-  double refresh_lead_h = 12.0;       // start the next schedule this long before the end; (0, horizon)
+  double horizon_h = 24.0;                           // [1, 168]
+  double refresh_lead_h = 12.0;                      // start the next schedule this long before the end; (0, horizon)
   std::uint32_t max_propagations_per_service = 400;  // [10, 100000]
-  double propagation_cost_ns = 5000.0;  // target estimate used to turn budget_ns into propagations
-  double max_tle_age_h = 72.0;        // [1, 8760]: a TLE whose epoch is farther from now is stale
+  double propagation_cost_ns = 5000.0;               // target estimate used to turn budget_ns into propagations
+  double max_tle_age_h = 72.0;                       // [1, 8760]: a TLE whose epoch is farther from now is stale
   bool operator==(const VisibilityParams&) const = default;
 };
 
@@ -119,8 +119,8 @@ struct InitReport {
 
 struct FlagSourceCounters {
   std::uint64_t flag_calls = 0;
-  std::uint64_t invalid_lookups = 0;     // now outside the active schedule
-  std::uint64_t backward_seeks = 0;      // time went backwards: binary search
+  std::uint64_t invalid_lookups = 0;  // now outside the active schedule
+  std::uint64_t backward_seeks = 0;   // time went backwards: binary search
   std::uint64_t refreshes_started = 0;
   std::uint64_t refreshes_completed = 0;
   std::uint64_t service_calls = 0;
@@ -130,10 +130,10 @@ struct FlagSourceCounters {
   std::uint64_t max_service_propagations = 0;  // worst single service() call
   std::uint64_t sat_failures = 0;              // satellites that failed to propagate
   std::uint64_t capacity_errors = 0;
-  std::uint64_t refreshes_aborted = 0;         // horizon refresh given up for a TLE update
+  std::uint64_t refreshes_aborted = 0;  // horizon refresh given up for a TLE update
   // TLE updates
   std::uint64_t reloads_requested = 0;
-  std::uint64_t reloads_coalesced = 0;         // requests folded into a pending update
+  std::uint64_t reloads_coalesced = 0;  // requests folded into a pending update
   std::uint64_t reloads_accepted = 0;
   std::uint64_t reloads_rejected = 0;
   std::uint64_t reload_read_slices = 0;
@@ -141,7 +141,7 @@ struct FlagSourceCounters {
   std::uint64_t reload_bytes = 0;
   std::uint64_t stale_checks = 0;
   std::uint64_t warnings = 0;
-  std::uint64_t warnings_suppressed = 0;       // by the rate limit
+  std::uint64_t warnings_suppressed = 0;  // by the rate limit
 };
 
 // raw_, text_ and tables_[].ev are read only below their counts (never

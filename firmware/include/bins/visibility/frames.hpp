@@ -48,16 +48,16 @@ struct Station {
   char name[kStationNameMax + 1] = {};
   double lat_deg = 0, lon_deg = 0, alt_m = 0, mask_deg = 0;
   // Derived by make_station.
-  Vec3d ecef_km;         // position
-  Vec3d up;              // geodetic vertical (unit)
-  Vec3d radial;          // geocentric direction (unit)
-  double radius_km = 0;  // |ecef_km|
+  Vec3d ecef_km;                       // position
+  Vec3d up;                            // geodetic vertical (unit)
+  Vec3d radial;                        // geocentric direction (unit)
+  double radius_km = 0;                // |ecef_km|
   double vertical_deflection_rad = 0;  // angle(up, radial) >= |geodetic - geocentric elevation|
   double sin_mask = 0;
 };
 
-StationError make_station(const char* name, double lat_deg, double lon_deg, double alt_m,
-                          double mask_deg, Station& out);
+StationError make_station(const char* name, double lat_deg, double lon_deg, double alt_m, double mask_deg,
+                          Station& out);
 
 // Geodetic elevation (rad) of an Earth-fixed position seen from `s`.
 double elevation_rad(const Station& s, const Vec3d& r_ecef_km);

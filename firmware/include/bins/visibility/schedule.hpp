@@ -34,12 +34,12 @@ inline constexpr std::size_t kMaxStations = 16;
 inline constexpr std::size_t kMaxWindows = 32768;
 inline constexpr std::size_t kMaxIntervalPool = 32768;
 inline constexpr double kMaxSpanS = 31.0 * 86400.0;
-inline constexpr double kRootTolS = 1e-3;   // AOS/LOS bracket width at the end of refinement
-inline constexpr double kMaxTolS = 0.05;    // max-elevation time tolerance
+inline constexpr double kRootTolS = 1e-3;  // AOS/LOS bracket width at the end of refinement
+inline constexpr double kMaxTolS = 0.05;   // max-elevation time tolerance
 
 struct Window {
   std::uint16_t sat = 0, station = 0;
-  double aos_s = 0, los_s = 0;      // UTC, unix seconds
+  double aos_s = 0, los_s = 0;  // UTC, unix seconds
   double max_el_time_s = 0;
   double max_el_deg = 0;
   bool aos_clipped = false, los_clipped = false;
@@ -48,8 +48,13 @@ struct Window {
 class WindowList {
  public:
   bool push(const Window& w);
-  void clear() { n_ = 0; overflow_ = false; }
-  void truncate(std::size_t n) { if (n < n_) n_ = n; }
+  void clear() {
+    n_ = 0;
+    overflow_ = false;
+  }
+  void truncate(std::size_t n) {
+    if (n < n_) n_ = n;
+  }
   void sort();  // by aos, then sat, then station
   std::size_t size() const { return n_; }
   bool overflow() const { return overflow_; }
@@ -72,10 +77,10 @@ struct ScheduleCounters {
 
 enum class ScheduleStatus : std::uint8_t {
   kOk = 0,
-  kBadSpan,     // stop <= start, non-finite, or longer than kMaxSpanS
-  kCapacity,    // window list or interval pool full (windows dropped)
-  kSgp4Error,   // a satellite failed to propagate inside the span (decayed...)
-  kNoInput,     // no satellites or no stations, or too many stations
+  kBadSpan,    // stop <= start, non-finite, or longer than kMaxSpanS
+  kCapacity,   // window list or interval pool full (windows dropped)
+  kSgp4Error,  // a satellite failed to propagate inside the span (decayed...)
+  kNoInput,    // no satellites or no stations, or too many stations
 };
 const char* to_string(ScheduleStatus s);
 
@@ -109,7 +114,7 @@ class Scheduler {  // NOLINT(cppcoreguidelines-pro-type-member-init): pool_ read
 
   struct Sample {
     double t = 0, el = 0, lam = 0, eld = 0;  // eld: d(el)/dt, rad/s
-    double du = 0;  // in-plane angle station-projection -> satellite, [0, 2pi)
+    double du = 0;                           // in-plane angle station-projection -> satellite, [0, 2pi)
   };
   struct Bounds {  // per satellite
     double r_min_km = 0, r_max_km = 0, omega_max = 0, h_near_s = 0, out_of_plane_rad = 0;
@@ -131,7 +136,9 @@ class Scheduler {  // NOLINT(cppcoreguidelines-pro-type-member-init): pool_ read
   Bounds bounds_[kMaxSatellites];
   double start_ = 0, stop_ = 0;
   // Reference-plane intervals per (family, station): [off, off+count) in pool.
-  struct Span { double a, b; };
+  struct Span {
+    double a, b;
+  };
   Span pool_[kMaxIntervalPool];
   std::size_t pool_n_ = 0;
   std::uint32_t ref_off_[kMaxSatellites][kMaxStations] = {};

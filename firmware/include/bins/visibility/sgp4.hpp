@@ -19,12 +19,12 @@ namespace bins::visibility {
 // Vallado's error codes (satrec.error).
 enum class Sgp4Error : std::uint8_t {
   kNone = 0,
-  kMeanEccentricity = 1,   // mean eccentricity outside [0, 1) (also -0.001 bound)
-  kMeanMotion = 2,         // mean motion <= 0
-  kPerturbedEcc = 3,       // perturbed eccentricity outside [0, 1]
-  kSemiLatusRectum = 4,    // semi-latus rectum < 0
-  kSubOrbital = 5,         // (unused in this revision)
-  kDecayed = 6,            // radius < 1 earth radius: satellite has decayed
+  kMeanEccentricity = 1,  // mean eccentricity outside [0, 1) (also -0.001 bound)
+  kMeanMotion = 2,        // mean motion <= 0
+  kPerturbedEcc = 3,      // perturbed eccentricity outside [0, 1]
+  kSemiLatusRectum = 4,   // semi-latus rectum < 0
+  kSubOrbital = 5,        // (unused in this revision)
+  kDecayed = 6,           // radius < 1 earth radius: satellite has decayed
 };
 const char* to_string(Sgp4Error e);
 
@@ -34,7 +34,7 @@ struct Vec3d {
 
 // WGS-72 constants used by SGP4.
 struct Sgp4Constants {
-  static constexpr double kMu = 398600.8;             // km^3/s^2
+  static constexpr double kMu = 398600.8;  // km^3/s^2
   static constexpr double kRadiusKm = 6378.135;
   static constexpr double kJ2 = 0.001082616;
   static constexpr double kJ3 = -0.00000253881;
@@ -47,9 +47,8 @@ class Sgp4 {
   // (Vallado's sgp4init runs sgp4 at t = 0); on error the record is unusable.
   Sgp4Error init(const Tle& tle);
   // Raw sgp4init arguments (units as Vallado: rad, rad/min, days from 1950-01-00).
-  Sgp4Error init_elements(double epoch_days_1950, double bstar, double ndot, double nddot,
-                          double ecco, double argpo, double inclo, double mo, double no_kozai,
-                          double nodeo);
+  Sgp4Error init_elements(double epoch_days_1950, double bstar, double ndot, double nddot, double ecco, double argpo,
+                          double inclo, double mo, double no_kozai, double nodeo);
 
   // Position r_out (km) and velocity v_out (km/s) in TEME at `t` minutes
   // from epoch (Vallado's tsince). On an error code other than kDecayed,
@@ -59,9 +58,9 @@ class Sgp4 {
 
   bool valid() const { return init_error_ == Sgp4Error::kNone; }
   bool deep_space() const { return method_deep_; }
-  double epoch_jd() const { return jdsatepoch_; }        // integer-ish part (…5)
+  double epoch_jd() const { return jdsatepoch_; }  // integer-ish part (…5)
   double epoch_jd_frac() const { return jdsatepoch_f_; }
-  double epoch_unix_s() const { return epoch_unix_s_; }  // UTC seconds since 1970
+  double epoch_unix_s() const { return epoch_unix_s_; }       // UTC seconds since 1970
   double mean_motion_rad_min() const { return no_unkozai_; }  // un-Kozai'd
   double semi_major_axis_er() const { return a_; }
   double ecc() const { return ecco_; }

@@ -13,15 +13,15 @@ inline constexpr std::size_t kTleNameMax = 32;  // longer name lines are rejecte
 
 enum class TleError : std::uint8_t {
   kOk = 0,
-  kMissingLine,    // end of buffer before line 1 / line 2
-  kLineLength,     // line shorter than 69 columns (or longer, unless allowed)
-  kLineNumber,     // column 1 is not '1' / '2'
-  kBadChar,        // a non-printable / non-ASCII byte
-  kChecksum,       // column 69 does not match the modulo-10 sum
-  kFieldFormat,    // a field is not a number of the fixed format
-  kFieldRange,     // a field is outside its allowed range
-  kSatnumMismatch, // catalogue numbers of lines 1 and 2 differ
-  kNameTooLong,    // name line longer than kTleNameMax after trimming
+  kMissingLine,     // end of buffer before line 1 / line 2
+  kLineLength,      // line shorter than 69 columns (or longer, unless allowed)
+  kLineNumber,      // column 1 is not '1' / '2'
+  kBadChar,         // a non-printable / non-ASCII byte
+  kChecksum,        // column 69 does not match the modulo-10 sum
+  kFieldFormat,     // a field is not a number of the fixed format
+  kFieldRange,      // a field is outside its allowed range
+  kSatnumMismatch,  // catalogue numbers of lines 1 and 2 differ
+  kNameTooLong,     // name line longer than kTleNameMax after trimming
 };
 const char* to_string(TleError e);
 
@@ -45,11 +45,11 @@ struct Tle {
   double bstar_per_er = 0.0;        // drag term, 1/earth radii
   int ephemeris_type = 0;
   std::uint32_t element_number = 0;
-  double inclination_deg = 0.0;     // [0, 180]
-  double raan_deg = 0.0;            // [0, 360]
-  double eccentricity = 0.0;        // [0, 1)
-  double arg_perigee_deg = 0.0;     // [0, 360]
-  double mean_anomaly_deg = 0.0;    // [0, 360]
+  double inclination_deg = 0.0;          // [0, 180]
+  double raan_deg = 0.0;                 // [0, 360]
+  double eccentricity = 0.0;             // [0, 1)
+  double arg_perigee_deg = 0.0;          // [0, 360]
+  double mean_anomaly_deg = 0.0;         // [0, 360]
   double mean_motion_rev_per_day = 0.0;  // (0, 20]
   std::uint32_t rev_number = 0;
   bool has_name = false;
@@ -63,9 +63,8 @@ struct TleParseOptions {
 
 // Parses one TLE from lines (already split, without line terminators).
 // name may be null (two-line form). On failure `out` is not modified.
-TleParseError parse_tle_lines(const char* name, std::size_t name_len, const char* l1,
-                              std::size_t l1_len, const char* l2, std::size_t l2_len, Tle& out,
-                              const TleParseOptions& opt = {});
+TleParseError parse_tle_lines(const char* name, std::size_t name_len, const char* l1, std::size_t l1_len,
+                              const char* l2, std::size_t l2_len, Tle& out, const TleParseOptions& opt = {});
 
 // Incremental form (a bounded number of TLEs per call, e.g. one slice of a
 // background reload): parses the next TLE of data[0..len) at `cur` and
@@ -87,14 +86,13 @@ bool parse_next_tle(const char* data, std::size_t len, TleCursor& cur, Tle& out,
 // and reports it; on failure `count` holds the TLEs parsed before it (the
 // caller decides whether to reject the file; the bad TLE is never stored).
 // More than `capacity` TLEs is a kFieldRange error on field "count".
-TleParseError parse_tle_buffer(const char* data, std::size_t len, Tle* out, std::size_t capacity,
-                               std::size_t& count, const TleParseOptions& opt = {});
+TleParseError parse_tle_buffer(const char* data, std::size_t len, Tle* out, std::size_t capacity, std::size_t& count,
+                               const TleParseOptions& opt = {});
 
 // Same, but a bad TLE is skipped (never stored) and reported in errors[0..)
 // (at most max_errors kept); parsing goes on. Returns the number of bad TLEs.
-std::size_t parse_tle_buffer_skip_bad(const char* data, std::size_t len, Tle* out,
-                                      std::size_t capacity, std::size_t& count,
-                                      TleParseError* errors, std::size_t max_errors,
+std::size_t parse_tle_buffer_skip_bad(const char* data, std::size_t len, Tle* out, std::size_t capacity,
+                                      std::size_t& count, TleParseError* errors, std::size_t max_errors,
                                       const TleParseOptions& opt = {});
 
 // Formats `t` as two 69-column lines (NUL-terminated, 70 bytes each) with

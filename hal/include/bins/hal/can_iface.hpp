@@ -10,12 +10,12 @@
 namespace bins::hal {
 
 struct CanFrame {
-  std::uint32_t id = 0;       // 11-bit or 29-bit identifier (no flag bits)
-  bool extended = false;      // 29-bit id
-  bool error = false;         // error frame (class bits in id, details in data)
-  std::uint8_t dlc = 0;       // 0..8
+  std::uint32_t id = 0;   // 11-bit or 29-bit identifier (no flag bits)
+  bool extended = false;  // 29-bit id
+  bool error = false;     // error frame (class bits in id, details in data)
+  std::uint8_t dlc = 0;   // 0..8
   std::array<std::uint8_t, 8> data{};
-  MonoNs t_ns = 0;            // receive timestamp (kernel if available), Clock base (see RxTimeBase)
+  MonoNs t_ns = 0;  // receive timestamp (kernel if available), Clock base (see RxTimeBase)
 };
 
 // How receive timestamps relate to the time base a bus logger on the same bus
@@ -32,17 +32,17 @@ struct RxTimeBase {
 struct CanCounters {
   std::uint64_t rx_frames = 0;
   std::uint64_t tx_frames = 0;
-  std::uint64_t rx_dropped = 0;     // SO_RXQ_OVFL delta
-  std::uint64_t rx_filtered = 0;    // rejected by the user-space id filter
-  std::uint64_t tx_full = 0;        // ENOBUFS/EAGAIN
-  std::uint64_t down_events = 0;    // ENETDOWN seen
-  std::uint64_t reopens = 0;        // ENODEV -> reopen + rebind
+  std::uint64_t rx_dropped = 0;   // SO_RXQ_OVFL delta
+  std::uint64_t rx_filtered = 0;  // rejected by the user-space id filter
+  std::uint64_t tx_full = 0;      // ENOBUFS/EAGAIN
+  std::uint64_t down_events = 0;  // ENETDOWN seen
+  std::uint64_t reopens = 0;      // ENODEV -> reopen + rebind
   std::uint64_t error_frames = 0;
   std::uint64_t bus_off = 0;
   std::uint64_t error_passive = 0;
   std::uint64_t controller_problems = 0;
   std::uint64_t io_errors = 0;
-  std::uint64_t time_steps = 0;     // receive time base re-anchored (RxTimeBase::generation)
+  std::uint64_t time_steps = 0;  // receive time base re-anchored (RxTimeBase::generation)
   int last_errno = 0;
 };
 

@@ -9,9 +9,9 @@
 namespace bins::hal {
 
 struct ClockCounters {
-  std::uint64_t sleeps = 0;         // sleep_until calls
-  std::uint64_t past_deadlines = 0; // sleep_until called with a deadline already past
-  std::uint64_t errors = 0;         // clock_nanosleep/clock_gettime failures
+  std::uint64_t sleeps = 0;          // sleep_until calls
+  std::uint64_t past_deadlines = 0;  // sleep_until called with a deadline already past
+  std::uint64_t errors = 0;          // clock_nanosleep/clock_gettime failures
   int last_errno = 0;
 };
 

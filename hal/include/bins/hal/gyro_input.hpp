@@ -26,12 +26,12 @@ struct GyroInputCounters {
   std::uint64_t frames_received = 0;  // every frame read for this input
   std::uint64_t samples_ok = 0;       // samples handed to the caller
   std::uint64_t bad_crc = 0;
-  std::uint64_t bad_length = 0;       // wrong DLC
-  std::uint64_t unknown_id = 0;       // frames not for us (user-space filter)
-  std::uint64_t dropped_overflow = 0; // lost in the kernel/ring (SO_RXQ_OVFL)
-  std::uint64_t bus_errors = 0;       // error frames (bus-off, passive, ctrl)
+  std::uint64_t bad_length = 0;        // wrong DLC
+  std::uint64_t unknown_id = 0;        // frames not for us (user-space filter)
+  std::uint64_t dropped_overflow = 0;  // lost in the kernel/ring (SO_RXQ_OVFL)
+  std::uint64_t bus_errors = 0;        // error frames (bus-off, passive, ctrl)
   std::uint64_t io_errors = 0;
-  std::uint64_t reopen_count = 0;     // ENODEV recoveries
+  std::uint64_t reopen_count = 0;  // ENODEV recoveries
   int last_errno = 0;
 };
 

@@ -32,8 +32,8 @@ struct Curve {
   double period_s = 0.0;
   std::vector<std::size_t> m;  // cluster sizes (tau = m T)
   std::vector<double> tau_s;
-  std::vector<double> avar;    // overlapping Allan variance, (deg/s)^2
-  std::vector<double> edf;     // n/m - 1
+  std::vector<double> avar;  // overlapping Allan variance, (deg/s)^2
+  std::vector<double> edf;   // n/m - 1
 };
 
 // Cluster sizes 1 .. n/4, `per_decade` per decade (distinct integers).
@@ -67,9 +67,9 @@ struct AxisResult {
 
 struct Options {
   int per_decade = 5;
-  int bootstrap = 50;       // replicas (0: none, sigma = 0)
+  int bootstrap = 50;  // replicas (0: none, sigma = 0)
   std::uint64_t seed = 1;
-  double tau_min_s = 1.0;   // flicker band of the bootstrap's simulated bias
+  double tau_min_s = 1.0;  // flicker band of the bootstrap's simulated bias
   double tau_max_s = 1e4;
 };
 

@@ -11,8 +11,8 @@ namespace bins::alloc {
 
 void begin_counting();
 void end_counting();
-std::uint64_t counted();   // all threads, since the last reset()
+std::uint64_t counted();  // all threads, since the last reset()
 void reset();
-bool hook_linked();        // true when the interposer is in the binary
+bool hook_linked();  // true when the interposer is in the binary
 
 }  // namespace bins::alloc

@@ -74,7 +74,7 @@ class InRunBias {
   FlickerSum flicker_{};
   std::array<Gm, FlickerSum::kMaxTerms + 1> gm_{};  // flicker terms, then the single GM
   std::size_t num_gm_ = 0;
-  double dt_ = -1.0;                                 // dt the cached coefficients are for
+  double dt_ = -1.0;  // dt the cached coefficients are for
   double rw_q_ = 0.0;
   Vec3 rw_ = Vec3::Zero();
   Vec3 turn_on_ = Vec3::Zero();

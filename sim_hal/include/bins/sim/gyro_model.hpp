@@ -26,8 +26,8 @@
 namespace bins::sim {
 
 struct GyroTruthSample {
-  double t_s = 0.0;            // time since power-on, s
-  double flight_time_s = 0.0;  // time from lift-off, s (negative on the pad)
+  double t_s = 0.0;                  // time since power-on, s
+  double flight_time_s = 0.0;        // time from lift-off, s (negative on the pad)
   Vec3 truth_dps = Vec3::Zero();     // true rate, instrument axes
   Vec3 measured_dps = Vec3::Zero();  // gyro output
   Vec3 nominal_dps = Vec3::Zero();   // the [program] rate the firmware knows (pad: the Earth rate)

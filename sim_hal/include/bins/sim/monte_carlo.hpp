@@ -24,7 +24,7 @@ struct McOptions {
   SimFaults faults{};
   unsigned jobs = 1;
   double settle_s = 2.0;
-  bool record_run0 = true;   // keep run 0's per-tick rows and samples
+  bool record_run0 = true;  // keep run 0's per-tick rows and samples
   // Each run's filters get that run's true triad (calibration.matrix = I + the
   // drawn H0): the "perfectly calibrated H" interpretation of the paper.
   bool true_calibration = false;
@@ -66,20 +66,20 @@ struct Run0Row {
 // The whole flight (lift-off to the programme's end, every sample, no
 // settling window), all runs: what the acceptance matrix reports.
 struct FlightStats {
-  AbsErrorHistogram abs_all;                 // |error| of every axis, pooled
-  std::array<double, 3> sq_sum{};            // sum of error^2 per axis
-  std::uint64_t n = 0;                       // samples (per axis)
-  double nees_sum = 0.0;                     // 3 dof
+  AbsErrorHistogram abs_all;       // |error| of every axis, pooled
+  std::array<double, 3> sq_sum{};  // sum of error^2 per axis
+  std::uint64_t n = 0;             // samples (per axis)
+  double nees_sum = 0.0;           // 3 dof
   std::uint64_t nees_n = 0;
-  std::array<double, 3> nees_axis_sum{};     // e_i^2 / P_ii (1 dof)
-  double rms_dps() const;                    // over the axes
+  std::array<double, 3> nees_axis_sum{};  // e_i^2 / P_ii (1 dof)
+  double rms_dps() const;                 // over the axes
   double rms_axis_dps(int axis) const;
   double nees_mean() const;
   double nees_axis_mean(int axis) const;
 };
 
-struct DetectionStats {     // time from each program event to the filter's reaction
-  int event = 0;            // program stage index (1 = first staging)
+struct DetectionStats {          // time from each program event to the filter's reaction
+  int event = 0;                 // program stage index (1 = first staging)
   std::vector<double> delays_s;  // one per run that reacted within the stage
   std::uint32_t missed = 0;
 };
@@ -90,8 +90,8 @@ struct McResult {
   std::array<double, 2> nees_band95{};
   std::uint64_t ticks = 0, overruns = 0, slips = 0, rejected = 0, rejected_gate = 0;
   std::uint64_t outliers_injected = 0, samples_dropped = 0, degraded_entries = 0;
-  std::uint64_t outliers_accepted = 0;      // injected outliers the filter took (should be 0)
-  std::uint64_t good_samples_rejected = 0;  // clean samples rejected (false alarms)
+  std::uint64_t outliers_accepted = 0;            // injected outliers the filter took (should be 0)
+  std::uint64_t good_samples_rejected = 0;        // clean samples rejected (false alarms)
   std::uint64_t heap_allocations_after_init = 0;  // filled by the caller if it counts
   std::vector<DetectionStats> detection;
   FlightStats flight;

@@ -70,16 +70,16 @@ class ReplayClock final : public hal::Clock {
 
 // What one tick of the replay is allowed to read and send (from the records).
 struct TickScript {
-  std::uint64_t tick = 0;            // executive tick number (1 = first)
-  std::size_t drain_begin = 0;       // rx frames [.., drain_begin) readable before the drain
-  std::size_t end = 0;               // [drain_begin, end) readable in the drain
-  bool input_error = false;          // the drain ends on kDown instead of kEmpty
-  std::int64_t slip_ns = 0;          // lateness of the deadline wake-up (deadlines skipped x period)
-  bool overrun = false;              // the cycle takes longer than the period
-  bool refuse = false;               // the publish is refused ...
-  std::size_t accept_frames = 0;     // ... after this many frames
-  std::int64_t time_step_ns = 0;     // receive time base correction (realtime steps so far)
-  std::uint32_t generation = 0;      // receive time base generation
+  std::uint64_t tick = 0;         // executive tick number (1 = first)
+  std::size_t drain_begin = 0;    // rx frames [.., drain_begin) readable before the drain
+  std::size_t end = 0;            // [drain_begin, end) readable in the drain
+  bool input_error = false;       // the drain ends on kDown instead of kEmpty
+  std::int64_t slip_ns = 0;       // lateness of the deadline wake-up (deadlines skipped x period)
+  bool overrun = false;           // the cycle takes longer than the period
+  bool refuse = false;            // the publish is refused ...
+  std::size_t accept_frames = 0;  // ... after this many frames
+  std::int64_t time_step_ns = 0;  // receive time base correction (realtime steps so far)
+  std::uint32_t generation = 0;   // receive time base generation
 };
 
 // A hal::CanIface over the frames the firmware read (log order, logged
@@ -137,19 +137,19 @@ struct ExactReplayOptions {
 };
 
 struct ExactReplayReport {
-  bool ok = false;        // the log has the records and the replay ran
-  std::string error;      // when !ok
-  std::uint64_t live_ticks = 0;      // ticks bins-fw ran (last tick number in the log)
-  std::uint64_t compared = 0;        // ticks with frames both in the log and from the replay
-  std::uint64_t mismatches = 0;      // compared ticks with a differing frame
-  std::uint64_t live_only = 0;       // ticks with logged frames and none from the replay
-  std::uint64_t replay_only = 0;     // ticks the replay published and the log does not hold
+  bool ok = false;                // the log has the records and the replay ran
+  std::string error;              // when !ok
+  std::uint64_t live_ticks = 0;   // ticks bins-fw ran (last tick number in the log)
+  std::uint64_t compared = 0;     // ticks with frames both in the log and from the replay
+  std::uint64_t mismatches = 0;   // compared ticks with a differing frame
+  std::uint64_t live_only = 0;    // ticks with logged frames and none from the replay
+  std::uint64_t replay_only = 0;  // ticks the replay published and the log does not hold
   std::uint64_t frames_compared = 0, frames_differing = 0;
   std::uint64_t frames_live_only = 0, frames_replay_only = 0;
-  std::vector<std::uint64_t> mismatch_ticks;  // the first few
-  std::vector<std::string> notes;             // why the replay may not be exact
-  std::int64_t start_ns = 0;                  // the executive's origin (log time base)
-  std::size_t rx_frames = 0;                  // frames the firmware read, as logged
+  std::vector<std::uint64_t> mismatch_ticks;    // the first few
+  std::vector<std::string> notes;               // why the replay may not be exact
+  std::int64_t start_ns = 0;                    // the executive's origin (log time base)
+  std::size_t rx_frames = 0;                    // frames the firmware read, as logged
   std::vector<hal::EstimateMessage> estimates;  // one per replay tick
   std::vector<protocol::CandumpRecord> frames;  // the replay's own frames (candump records)
   bool exact() const { return ok && mismatches == 0 && live_only == 0 && replay_only == 0; }

@@ -14,8 +14,8 @@
 namespace bins::sim {
 
 struct SimFaults {
-  double outlier_fraction = 0.0;   // probability a sample is replaced by an outlier
-  double outlier_dps = 5.0;        // an outlier sample reads +-outlier_dps on every axis
+  double outlier_fraction = 0.0;  // probability a sample is replaced by an outlier
+  double outlier_dps = 5.0;       // an outlier sample reads +-outlier_dps on every axis
   static constexpr int kMaxDropouts = 8;
   std::array<double, kMaxDropouts> dropout_start_s{};  // power-on time, s
   std::array<double, kMaxDropouts> dropout_len_s{};
@@ -24,8 +24,7 @@ struct SimFaults {
 
 class SimGyroInput final : public hal::GyroInput, public hal::SampleWait {
  public:
-  SimGyroInput(hal::Clock& clock, GyroModel& model, std::int64_t period_ns,
-               const SimFaults& faults = {});
+  SimGyroInput(hal::Clock& clock, GyroModel& model, std::int64_t period_ns, const SimFaults& faults = {});
   void start_run(std::uint64_t seed, std::uint32_t run);
   hal::Status poll(hal::GyroSample& out) override;
   const hal::GyroInputCounters& counters() const override { return c_; }

@@ -32,7 +32,7 @@ namespace bins::sim {
 
 // Optional collaborators of a rig's executive (not owned; they outlive it).
 struct RigExtras {
-  RateFilter* filter = nullptr;        // replaces the bank's filter (e.g. a wrapper)
+  RateFilter* filter = nullptr;  // replaces the bank's filter (e.g. a wrapper)
   SampleObserver* observer = nullptr;
   WarningSink* warnings = nullptr;
   FlagSource* flags = nullptr;

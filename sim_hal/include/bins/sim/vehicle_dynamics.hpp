@@ -32,46 +32,46 @@ struct Range {
 
 namespace dyn {
 // Programme (vehicle-motion-references.md, "Parameter ranges" and P1, P2)
-inline constexpr Range kStagingRampS{1.0, 5.0};        // P1/P2 [E]
-inline constexpr Range kVerticalRiseS{8.0, 20.0};      // Ariane 5 ~13 s, Apollo 8 T+14 s (S3, S12)
-inline constexpr Range kKickRateDps{0.5, 1.5};         // P2 [E]; chosen in this range by a shooting on
-                                                       // kStage1EndGammaDeg (a guidance choice), held if needed
-inline constexpr Range kKickRampS{5.0, 10.0};          // P2; 0.05-0.3 deg/s^2 ("0.1-0.3 at the kick" [E])
-inline constexpr double kKickMaxHoldS = 40.0;          // [E] bound of the shooting's hold of the largest kick
-inline constexpr Range kKickBlendS{2.0, 5.0};          // [E] kick -> gravity-turn rate, time constant
+inline constexpr Range kStagingRampS{1.0, 5.0};           // P1/P2 [E]
+inline constexpr Range kVerticalRiseS{8.0, 20.0};         // Ariane 5 ~13 s, Apollo 8 T+14 s (S3, S12)
+inline constexpr Range kKickRateDps{0.5, 1.5};            // P2 [E]; chosen in this range by a shooting on
+                                                          // kStage1EndGammaDeg (a guidance choice), held if needed
+inline constexpr Range kKickRampS{5.0, 10.0};             // P2; 0.05-0.3 deg/s^2 ("0.1-0.3 at the kick" [E])
+inline constexpr double kKickMaxHoldS = 40.0;             // [E] bound of the shooting's hold of the largest kick
+inline constexpr Range kKickBlendS{2.0, 5.0};             // [E] kick -> gravity-turn rate, time constant
 inline constexpr Range kLiftoffThrustToWeight{1.3, 1.6};  // [E]
-inline constexpr Range kStage1MassRatio{2.5, 3.5};     // [E] (3.6-5.2 g at burnout)
-inline constexpr Range kGravityTurnScale{0.85, 1.15};  // P2: q = -g cos(gamma)/V x (1 +- 0.15)
-inline constexpr Range kStage1EndGammaDeg{20.0, 35.0};  // [E] flight-path angle at first staging (shooting target)
-inline constexpr Range kUpperStageScale{0.85, 1.15};   // P2 (x (1 +- 0.15))
-inline constexpr Range kUpperStageDecay{0.2, 0.5};     // P2 "stage 2: -0.05...-0.25, decaying": the stage
-                                                       // mean x (1 + r) at its start, x (1 - r) at its end [E]
+inline constexpr Range kStage1MassRatio{2.5, 3.5};        // [E] (3.6-5.2 g at burnout)
+inline constexpr Range kGravityTurnScale{0.85, 1.15};     // P2: q = -g cos(gamma)/V x (1 +- 0.15)
+inline constexpr Range kStage1EndGammaDeg{20.0, 35.0};    // [E] flight-path angle at first staging (shooting target)
+inline constexpr Range kUpperStageScale{0.85, 1.15};      // P2 (x (1 +- 0.15))
+inline constexpr Range kUpperStageDecay{0.2, 0.5};        // P2 "stage 2: -0.05...-0.25, decaying": the stage
+                                                          // mean x (1 + r) at its start, x (1 - r) at its end [E]
 // Modes (P3; slosh S8, S9; bending S10, S11)
 inline constexpr Range kControlHz{0.1, 0.4};
-inline constexpr Range kControlRmsDps{0.02, 0.2};      // [E]
-inline constexpr Range kControlZeta{0.005, 0.05};      // P3
-inline constexpr Range kSloshHz{0.5, 0.8};             // start of each stage; x (1 + drift) by its end <= 1.2 Hz
-inline constexpr Range kSloshDrift{0.2, 0.5};          // P3 "drifting up 20-50 %"
-inline constexpr Range kSloshRmsDps{0.01, 0.1};        // P3
-inline constexpr Range kSloshZeta{0.0005, 0.01};       // S9 0.05 % (smooth) to ~1 % (baffled, [E])
-inline constexpr Range kBendingHz{1.5, 8.0};           // issue; S10/S11 (0.8-3 Hz large vehicles [E], 8-13 Hz sounding rocket)
-inline constexpr Range kBendingRmsDps{0.005, 0.05};    // P3
-inline constexpr Range kBendingZeta{0.005, 0.05};      // P3
+inline constexpr Range kControlRmsDps{0.02, 0.2};  // [E]
+inline constexpr Range kControlZeta{0.005, 0.05};  // P3
+inline constexpr Range kSloshHz{0.5, 0.8};         // start of each stage; x (1 + drift) by its end <= 1.2 Hz
+inline constexpr Range kSloshDrift{0.2, 0.5};      // P3 "drifting up 20-50 %"
+inline constexpr Range kSloshRmsDps{0.01, 0.1};    // P3
+inline constexpr Range kSloshZeta{0.0005, 0.01};   // S9 0.05 % (smooth) to ~1 % (baffled, [E])
+inline constexpr Range kBendingHz{1.5, 8.0};  // issue; S10/S11 (0.8-3 Hz large vehicles [E], 8-13 Hz sounding rocket)
+inline constexpr Range kBendingRmsDps{0.005, 0.05};  // P3
+inline constexpr Range kBendingZeta{0.005, 0.05};    // P3
 // Events (P4, P5, P6)
-inline constexpr Range kTipOffPitchYawDps{0.2, 2.0};   // P4 [E]
-inline constexpr Range kTipOffRollDps{0.5, 3.0};       // P4 [E]
-inline constexpr Range kRecaptureS{1.0, 5.0};          // P4 [E]: decays to 5 % (tau = recapture / 3)
+inline constexpr Range kTipOffPitchYawDps{0.2, 2.0};          // P4 [E]
+inline constexpr Range kTipOffRollDps{0.5, 3.0};              // P4 [E]
+inline constexpr Range kRecaptureS{1.0, 5.0};                 // P4 [E]: decays to 5 % (tau = recapture / 3)
 inline constexpr double kTipOffOscillationProbability = 0.5;  // "some as damped oscillations" [E]
-inline constexpr Range kTipOffOscillationHz{0.2, 0.5};  // P4
+inline constexpr Range kTipOffOscillationHz{0.2, 0.5};        // P4
 inline constexpr Range kFairingAfterStagingS{30.0, 65.0};  // Ariane 5 +53 s, Zenit +32 s, Falcon 9 ~+61 s (S3, S4, S13)
-inline constexpr Range kFairingKickDps{0.05, 0.3};     // P4
-inline constexpr Range kGustPeakDps{0.1, 0.5};         // P5 [E]
-inline constexpr Range kGustLengthS{2.0, 10.0};        // P5 [E]
-inline constexpr Range kGustWindowS{50.0, 90.0};       // P5; Ariane 5 max-Q 69 s (S3)
-inline constexpr Range kRollRateDps{1.0, 5.0};         // P6 [E] (Saturn V 18 deg, Ares I-X 90 deg: S6, S7)
-inline constexpr Range kRollLengthS{5.0, 20.0};        // P6 [E]
-inline constexpr Range kRollStartS{8.0, 20.0};         // during the vertical rise (S3, S12) [E]
-inline constexpr Range kRollAccelDps2{1.0, 2.0};       // ramps at 1-2 deg/s^2 (floors table, P6) [E]
+inline constexpr Range kFairingKickDps{0.05, 0.3};         // P4
+inline constexpr Range kGustPeakDps{0.1, 0.5};             // P5 [E]
+inline constexpr Range kGustLengthS{2.0, 10.0};            // P5 [E]
+inline constexpr Range kGustWindowS{50.0, 90.0};           // P5; Ariane 5 max-Q 69 s (S3)
+inline constexpr Range kRollRateDps{1.0, 5.0};             // P6 [E] (Saturn V 18 deg, Ares I-X 90 deg: S6, S7)
+inline constexpr Range kRollLengthS{5.0, 20.0};            // P6 [E]
+inline constexpr Range kRollStartS{8.0, 20.0};             // during the vertical rise (S3, S12) [E]
+inline constexpr Range kRollAccelDps2{1.0, 2.0};           // ramps at 1-2 deg/s^2 (floors table, P6) [E]
 }  // namespace dyn
 
 // Event times of one run, in flight time (s from lift-off).
@@ -95,8 +95,7 @@ class ProgrammePart {
     double thrust_to_weight = 0, mass_ratio = 0, scale = 0, target_gamma_deg = 0, end_gamma_deg = 0;
   };
   void set_steps(const FlightProgram& p, const Timeline& tl);
-  void set_dispersed(const FlightProgram& p, const Timeline& tl, const SimDynamicsParams& d,
-                     std::mt19937_64& rng);
+  void set_dispersed(const FlightProgram& p, const Timeline& tl, const SimDynamicsParams& d, std::mt19937_64& rng);
   void set_gravity_turn(const FlightProgram& p, const Timeline& tl, std::mt19937_64& rng);
   Vec3 rate_dps(double t) const;
   const GravityTurn& gravity_turn() const { return gt_; }
@@ -131,8 +130,8 @@ class ModesPart {
     Kind kind = kControl;
     int axis = 0;
     double rms_dps = 0, f_hz = 0, zeta = 0, drift = 0;  // drift: slosh only
-    double x = 0, v = 0;                                    // state: rate (deg/s), its derivative
-    double dt = -1, f_cached = -1;                          // the coefficients below are for (dt, f)
+    double x = 0, v = 0;                                // state: rate (deg/s), its derivative
+    double dt = -1, f_cached = -1;                      // the coefficients below are for (dt, f)
     double p11 = 0, p12 = 0, p21 = 0, p22 = 0, l11 = 0, l21 = 0, l22 = 0;
   };
   static constexpr std::size_t kNum = 7;  // control x y z, slosh y z, bending y z
@@ -163,8 +162,12 @@ class EventsPart {
     double t0 = 0, len_s = 0, ramp_s = 0, rate_dps = 0;
   };
   static constexpr std::size_t kMaxTipOffs = FlightProgram::kMaxStages;  // stagings + fairing
-  static constexpr std::size_t kNumGusts = 2;                             // pitch and yaw
-  void clear() { num_tipoffs_ = 0; num_gusts_ = 0; roll_on_ = false; }
+  static constexpr std::size_t kNumGusts = 2;                            // pitch and yaw
+  void clear() {
+    num_tipoffs_ = 0;
+    num_gusts_ = 0;
+    roll_on_ = false;
+  }
   void draw_separations(const Timeline& tl, std::mt19937_64& rng);
   void draw_gusts(std::mt19937_64& rng);
   void draw_roll(std::mt19937_64& rng);
