@@ -28,8 +28,11 @@ foreach(case "silence@10|expected silence@N\\+L" "crc@5+2|only silence takes a l
   list(GET _c 0 _spec)
   list(GET _c 1 _re)
   string(MAKE_C_IDENTIFIER "${_spec}" _id)
-  add_test(NAME apps.gyro_sim_bad_faults_${_id} COMMAND bins-gyro-sim --iface none0 --faults ${_spec})
-  set_tests_properties(apps.gyro_sim_bad_faults_${_id} PROPERTIES LABELS "unit;apps" PASS_REGULAR_EXPRESSION "${_re}")
+  # The usage error's exit code (2) is checked beside its message.
+  add_test(NAME apps.gyro_sim_bad_faults_${_id} COMMAND sh -c
+    "${BINS_TEST_EMULATOR} '$<TARGET_FILE:bins-gyro-sim>' --iface none0 --faults '${_spec}' 2>&1; echo EXIT=$?")
+  set_tests_properties(apps.gyro_sim_bad_faults_${_id} PROPERTIES LABELS "unit;apps"
+    PASS_REGULAR_EXPRESSION "${_re}.*EXIT=2")
 endforeach()
 endif()
 
