@@ -57,8 +57,6 @@ set_tests_properties(cross.systemd_unit_verify PROPERTIES LABELS "unit;cross" TI
 #    Benchmark for the target) absent; the visibility cases over 10 % of their
 #    spans under qemu-user (BINS_CROSS_SPAN_SCALE; the host runs 100 %).
 if(NOT CMAKE_CROSSCOMPILING)
-  set(BINS_CROSS_TARGETS "aarch64-linux-gnu;arm-linux-gnueabihf" CACHE STRING
-    "Cross builds the host suite configures, builds and tests (toolchain/<triple>.cmake)")
   set(BINS_CROSS_JOBS 2 CACHE STRING "Parallel jobs of each cross build (the machine is shared)")
   foreach(triple IN LISTS BINS_CROSS_TARGETS)
     set(_dir ${CMAKE_BINARY_DIR}/cross/${triple})

@@ -3,8 +3,6 @@
 # build's staged binaries in its image. In the host build the aarch64 tree is
 # the one tests/system/cross builds (fixture cross_aarch64-linux-gnu); in an aarch64
 # build it is that build itself.
-set(BINS_CROSS_TARGETS "aarch64-linux-gnu;arm-linux-gnueabihf" CACHE STRING
-  "Cross builds the host suite configures, builds and tests (toolchain/<triple>.cmake)")
 set(_fc_build "")
 set(_fc_fixture "")
 if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
