@@ -151,6 +151,10 @@ def hil(rep, metrics):
     return out
 
 
+def fenced_table(path):
+    return ["```"] + table_lines(path) + ["```"]
+
+
 def verbatim(path):
     return table_lines(path)
 
@@ -192,14 +196,14 @@ def main():
         R.section("vcan end-to-end: %s" % scn,
                   "ctest --test-dir build/host -R vcan.e2e_%s" % ("qemu_aarch64" if scn == "qemu" else scn),
                   [os.path.join(vc, "e2e", scn, "report.txt")], "bin/bins-fw",
-                  lambda p: ["```"] + table_lines(p) + ["```"])
+                  fenced_table)
     R.section("Fault campaign (vcan, one UML boot)",
               "ctest --test-dir build/host -R vcan.fault_campaign",
               [os.path.join(vc, "fault_campaign/fault_campaign.md")], "bin/bins-fw", verbatim)
     R.section("Soak (vcan)",
               "ctest --test-dir build/host -L soak (600 s; longer: tests/README.md, \"Soak\")",
               [os.path.join(vc, "soak/report.txt")], "bin/bins-fw",
-              lambda p: ["```"] + table_lines(p) + ["```"])
+              fenced_table)
     R.section("HIL: systemd image on the emulated flight computer (start-up, watchdog, restarts)",
               "ctest --test-dir build/host -R 'hil\\.systemd'",
               [os.path.join(b, "vm-run/systemd/systemd-report.md")], "cross/aarch64-linux-gnu/bin/bins-fw", verbatim)
