@@ -8,17 +8,50 @@
 #                     CLOCK_REALTIME (candump's clock), every wake-up more than
 #                     1 ms late recorded with its time. Start it before bins-fw
 #                     and stop it after bins-fw exited: the judge needs it over
-#                     every tick (FILE.span: when it ran), and starting a
-#                     program in UML stalls the guest for 0.1-0.3 s
+#                     every tick (FILE.span: when it measured). It returns once
+#                     the probe's SCHED_FIFO thread has woken PROBE_WARM_WAKES
+#                     times, not after a fixed sleep: a program start in UML
+#                     takes 0.1-0.3 s idle and over 3 s on a loaded host (seen:
+#                     a span begun 0.5 s after launch, the first wake-up 3.3 s
+#                     later, and a firmware slip in between judged as having no
+#                     stall beside it). Returns 1 (FILE.span without a start)
+#                     when the probe is not measuring within PROBE_START_S
 #   probe_stop        stops it (SIGINT: it prints its summary and spikes)
 BINS_FW_RT_PRIO=50
 BINS_REF_PRIO=$((BINS_FW_RT_PRIO + 1))
+PROBE_WARM_WAKES=20 PROBE_START_S=30
 probe_start() {
   PROBE_FILE=$1
+  echo "launch $EPOCHREALTIME" >"$1.span"
   cyclictest -m -p "$BINS_REF_PRIO" -i 5000 -q -c 1 --spike=1000 --spike-nodes=400000 >"$1" 2>&1 &
   PROBE_PID=$!
-  sleep 0.5                                        # let it start (mlockall, thread)
-  echo "start $EPOCHREALTIME" >"$1.span"
+  local i
+  [ -e "/run/probe-wait.$$" ] || { mkfifo "/run/probe-wait.$$" && exec 5<>"/run/probe-wait.$$"; }
+  for ((i = 0; i < PROBE_START_S * 20; i++)); do
+    _probe_wakes "$PROBE_PID"
+    if [ "$PROBE_WAKES" -ge "$PROBE_WARM_WAKES" ]; then
+      echo "start $EPOCHREALTIME" >>"$1.span"
+      return 0
+    fi
+    kill -0 "$PROBE_PID" 2>/dev/null || break
+    read -r -t 0.05 -u 5
+  done
+  echo "probe_start: cyclictest (pid $PROBE_PID) not measuring after ${PROBE_START_S} s ($PROBE_WAKES wake-ups)" >&2
+  echo "nostart $EPOCHREALTIME" >>"$1.span"
+  return 1
+}
+# PROBE_WAKES: wake-ups so far of the SCHED_FIFO thread of process $1 at
+# BINS_REF_PRIO (its voluntary context switches: one per sleep), 0 while it
+# has none. Builtins only and no command substitution: polling does not fork.
+_probe_wakes() {
+  local t f k v
+  for t in /proc/"$1"/task/*; do
+    read -r -a f <"$t/stat" 2>/dev/null || continue
+    # stat fields 40 and 41 (rt_priority, policy); comm "cyclictest" has no spaces
+    [ "${f[39]:-}" = "$BINS_REF_PRIO" ] && [ "${f[40]:-}" = 1 ] || continue
+    while read -r k v; do [ "$k" = voluntary_ctxt_switches: ] && { PROBE_WAKES=$v; return; }; done <"$t/status"
+  done
+  PROBE_WAKES=0
 }
 probe_stop() {
   echo "stop $EPOCHREALTIME" >>"$PROBE_FILE.span"

@@ -37,6 +37,7 @@ down: StatusCounter jumps) when the stall over the gap exceeds n * P -
 OTHER_ALLOW_S.
 """
 import bisect
+import os
 import re
 
 PERIOD_S = 0.04
@@ -60,7 +61,9 @@ class Probe:
         self.recorded = int(m[1]) if m else None
         self.stalls = merge(stall_intervals(self.spikes, self.interval_s or 0.0))
         self._ends = [b for _, b in self.stalls]
-        self.span = None                          # (start, stop) it ran, s
+        self.span = None                          # (start, stop) it measured, s
+        self.span_error = 'no span recorded'
+        self.start_delay_s = None                 # launch to measuring, s
 
     def covered(self, a, b):
         """Seconds of [a, b] inside a stall interval."""
@@ -86,8 +89,11 @@ def read_probe(path):
     try:
         span = dict(l.split() for l in open(path + '.span') if l.strip())
         p.span = (float(span['start']), float(span['stop']))
+        p.start_delay_s = float(span['start']) - float(span['launch']) if 'launch' in span else None
     except (FileNotFoundError, KeyError, ValueError):
-        pass
+        p.span_error = 'no span recorded' if not os.path.exists(path + '.span') else \
+            'the probe never started measuring (PROBE_START_S)' if 'nostart' in open(path + '.span').read() else \
+            'span file without start and stop'
     return p
 
 
@@ -187,9 +193,11 @@ def premise(probe, fw_err_text, fw_prio, ticks=None):
     if ticks is not None:
         span = probe.span if probe is not None else None
         out.append((span is not None and bool(ticks) and span[0] <= ticks[0]['t'] and ticks[-1]['t'] <= span[1],
-                    'the probe ran over every tick in the log (%s)' %
-                    ('%.1f s before the first, %.1f s after the last' % (ticks[0]['t'] - span[0], span[1] - ticks[-1]['t'])
-                     if span and ticks else 'no span recorded')))
+                    'the probe measured over every tick in the log (%s)' %
+                    ('%.1f s before the first, %.1f s after the last%s' % (
+                        ticks[0]['t'] - span[0], span[1] - ticks[-1]['t'],
+                        '; measuring %.2f s after its launch' % probe.start_delay_s if probe.start_delay_s is not None else '')
+                     if span and ticks else probe.span_error if probe is not None and not span else 'no ticks')))
     return out + [
         (got_fifo, 'bins-fw ran SCHED_FIFO priority %d (no refusal warning)' % fw_prio),
         (probe is not None and probe.prio is not None and probe.prio > fw_prio,

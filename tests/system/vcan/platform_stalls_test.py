@@ -8,6 +8,7 @@ firmware's own, however busy the platform is otherwise."""
 import os
 import random
 import sys
+import tempfile
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -192,6 +193,27 @@ class Premise(unittest.TestCase):
         cut = ps.Probe(probe_text([(T0 + 1, T0 + 1.05)], T0 + 5).replace('spikes = 1', 'spikes = 7'))
         self.assertFalse(ps.premise(cut, '', 50)[2][0])
         self.assertFalse(all(ok for ok, _ in ps.premise(None, '', 50)))
+
+    def test_the_probe_must_have_measured_over_every_tick(self):
+        ticks = [{'t': t} for t in (T0 + 1.0, T0 + 4.0)]
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, 'probe.txt')
+            with open(path, 'w') as f:
+                f.write(probe_text([], T0 + 5))
+            cases = (('start %f\nstop %f\n' % (T0 + 0.5, T0 + 5), True, 'before the first'),
+                     ('start %f\nstop %f\n' % (T0 + 2.0, T0 + 5), False, 'before the first'),  # began measuring late
+                     ('nostart %f\nstop %f\n' % (T0 + 30, T0 + 31), False, 'never started measuring'),
+                     ('stop %f\n' % (T0 + 5), False, 'without start'),
+                     (None, False, 'no span recorded'))
+            for span, ok, text in cases:
+                if span is None:
+                    os.remove(path + '.span')
+                else:
+                    with open(path + '.span', 'w') as f:
+                        f.write(span)
+                got_ok, what = ps.premise(ps.read_probe(path), '', 50, ticks)[0]
+                self.assertEqual(got_ok, ok, what)
+                self.assertIn(text, what)
 
     def test_coverage(self):
         p = ps.Probe(probe_text([(T0 + 1.0, T0 + 1.1), (T0 + 1.3, T0 + 1.31)], T0 + 5))
