@@ -4,13 +4,13 @@
 #include "bins/visibility/sgp4.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace bins::visibility {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
-constexpr double kDeg2Rad = kPi / 180.0;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kDeg2Rad = std::numbers::pi / 180.0;
 constexpr double kX2o3 = 2.0 / 3.0;
 constexpr double kTemp4 = 1.5e-12;
 constexpr double kRe = Sgp4Constants::kRadiusKm;
@@ -75,7 +75,7 @@ double Sgp4::gstime(double jdut1) {
 }
 
 Sgp4Error Sgp4::init(const Tle& tle) {
-  constexpr double xpdotp = 1440.0 / (2.0 * kPi);
+  constexpr double xpdotp = 1440.0 / (2.0 * std::numbers::pi);
   int mon = 0, day = 0, hr = 0, minute = 0;
   double sec = 0.0;
   days2mdhms(tle.epoch_year, tle.epoch_day, mon, day, hr, minute, sec);
@@ -158,7 +158,7 @@ void Sgp4::dpper(double t, bool init, Dpper& d) const {
     xls = xls + dls;
     const double xnoh = d.nodep;
     d.nodep = std::atan2(alfdp, betdp);
-    if (std::fabs(xnoh - d.nodep) > kPi) {
+    if (std::fabs(xnoh - d.nodep) > std::numbers::pi) {
       if (d.nodep < xnoh) d.nodep = d.nodep + kTwoPi;
       else d.nodep = d.nodep - kTwoPi;
     }
@@ -264,7 +264,7 @@ Sgp4Error Sgp4::init_elements(double epoch, double xbstar, double xndot, double 
     sinmao_ = std::sin(mo_);
     x7thm1_ = 7.0 * cosio2 - 1.0;
 
-    if ((2 * kPi / no_unkozai_) >= 225.0) {
+    if ((2 * std::numbers::pi / no_unkozai_) >= 225.0) {
       method_deep_ = true;
       isimp_ = true;
       const double tc = 0.0;
@@ -421,7 +421,7 @@ Sgp4Error Sgp4::init_elements(double epoch, double xbstar, double xndot, double 
       const double sls = -zns * ss3 * (sz1 + sz3 - 14.0 - 6.0 * emsq);
       const double sghs = ss4 * zns * (sz31 + sz33 - 6.0);
       double shs = -zns * ss2 * (sz21 + sz23);
-      if (inclm < 5.2359877e-2 || inclm > kPi - 5.2359877e-2) shs = 0.0;
+      if (inclm < 5.2359877e-2 || inclm > std::numbers::pi - 5.2359877e-2) shs = 0.0;
       if (sinim != 0.0) shs = shs / sinim;
       const double sgs = sghs - cosim * shs;
       dedt_ = ses + s1 * znl * s5;
@@ -429,7 +429,7 @@ Sgp4Error Sgp4::init_elements(double epoch, double xbstar, double xndot, double 
       dmdt_ = sls - znl * s3 * (z1 + z3 - 14.0 - 6.0 * emsq);
       const double sghl = s4 * znl * (z31 + z33 - 6.0);
       double shll = -znl * s2 * (z21 + z23);
-      if (inclm < 5.2359877e-2 || inclm > kPi - 5.2359877e-2) shll = 0.0;
+      if (inclm < 5.2359877e-2 || inclm > std::numbers::pi - 5.2359877e-2) shll = 0.0;
       domdt_ = sgs + sghl;
       dnodt_ = shs;
       if (sinim != 0.0) {
@@ -663,8 +663,8 @@ Sgp4Error Sgp4::propagate(double t, Vec3d& r_out, Vec3d& v_out) const {
     dpper(t, false, d);
     if (d.inclp < 0.0) {
       d.inclp = -d.inclp;
-      d.nodep = d.nodep + kPi;
-      d.argpp = d.argpp - kPi;
+      d.nodep = d.nodep + std::numbers::pi;
+      d.argpp = d.argpp - std::numbers::pi;
     }
     if (d.ep < 0.0 || d.ep > 1.0) return Sgp4Error::kPerturbedEcc;
     sinip = std::sin(d.inclp);

@@ -5,11 +5,6 @@
 
 namespace bins::hal_linux {
 
-namespace {
-constexpr std::int64_t kNs = 1'000'000'000;
-std::int64_t to_ns(const timespec& t) { return static_cast<std::int64_t>(t.tv_sec) * kNs + t.tv_nsec; }
-}  // namespace
-
 hal::MonoNs PosixClock::now() {
   timespec t{};
   if (clock_gettime(CLOCK_MONOTONIC, &t) != 0) {
@@ -40,8 +35,8 @@ hal::Status PosixClock::sleep_until(hal::MonoNs deadline) {
     return hal::Status::kOk;
   }
   timespec ts{};
-  ts.tv_sec = static_cast<time_t>(deadline / kNs);
-  ts.tv_nsec = static_cast<long>(deadline % kNs);
+  ts.tv_sec = static_cast<time_t>(deadline / kNsPerSecond);
+  ts.tv_nsec = static_cast<long>(deadline % kNsPerSecond);
   for (;;) {
     const int rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
     if (rc == 0) return hal::Status::kOk;

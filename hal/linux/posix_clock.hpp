@@ -3,9 +3,16 @@
 // for utc_now(). sleep_until() uses clock_nanosleep(TIMER_ABSTIME) and
 // retries on EINTR, so a signal never shortens a tick; a deadline already
 // past returns at once and is counted. No heap; not thread-safe (counters).
+#include <cstdint>
+#include <ctime>
+
 #include "bins/hal/clock.hpp"
 
 namespace bins::hal_linux {
+
+inline constexpr std::int64_t kNsPerSecond = 1'000'000'000;
+// ns of a timespec of any Linux clock (no overflow before the year 2262).
+inline std::int64_t to_ns(const timespec& t) { return static_cast<std::int64_t>(t.tv_sec) * kNsPerSecond + t.tv_nsec; }
 
 class PosixClock final : public hal::Clock {
  public:

@@ -15,11 +15,11 @@
 #include <cstring>
 #include <ctime>
 
+#include "posix_clock.hpp"
+
 namespace bins::hal_linux {
 
 namespace {
-constexpr std::int64_t kNs = 1'000'000'000;
-
 // True when sysfs says the interface does not exist. Asked before any
 // interface ioctl: SIOCGIFINDEX/SIOCGIFFLAGS on a missing interface make the
 // kernel try to load a module for that name (dev_load -> request_module, for
@@ -241,11 +241,11 @@ SocketCanIface::ReadResult SocketCanIface::read_one(can_frame& cf, std::int64_t&
     if (c->cmsg_type == SCM_TIMESTAMPNS) {
       timespec t{};
       std::memcpy(&t, CMSG_DATA(c), sizeof t);
-      kernel_ns = static_cast<std::int64_t>(t.tv_sec) * kNs + t.tv_nsec;
+      kernel_ns = to_ns(t);
     } else if (c->cmsg_type == SCM_TIMESTAMP) {
       timeval t{};
       std::memcpy(&t, CMSG_DATA(c), sizeof t);
-      kernel_ns = static_cast<std::int64_t>(t.tv_sec) * kNs + static_cast<std::int64_t>(t.tv_usec) * 1000;
+      kernel_ns = static_cast<std::int64_t>(t.tv_sec) * kNsPerSecond + static_cast<std::int64_t>(t.tv_usec) * 1000;
     } else if (c->cmsg_type == SO_RXQ_OVFL) {
       std::uint32_t drops = 0;
       std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
@@ -331,8 +331,8 @@ hal::Status SocketCanIface::wait_readable(hal::MonoNs until_ns) {
   }
   pollfd p{fd_, POLLIN, 0};
   timespec ts{};
-  ts.tv_sec = static_cast<time_t>(left / kNs);
-  ts.tv_nsec = static_cast<long>(left % kNs);
+  ts.tv_sec = static_cast<time_t>(left / kNsPerSecond);
+  ts.tv_nsec = static_cast<long>(left % kNsPerSecond);
   const bool readable = ::ppoll(&p, 1, &ts, nullptr) > 0 && (p.revents & POLLIN) != 0;
   return readable ? hal::Status::kOk : hal::Status::kEmpty;
 }

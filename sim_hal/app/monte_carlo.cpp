@@ -16,10 +16,6 @@
 
 namespace bins::sim {
 
-namespace {
-constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-}
-
 void AbsErrorHistogram::add(double v) {
   ++n;
   if (v > max) max = v;

@@ -13,10 +13,6 @@
 
 namespace bins::sim {
 
-namespace {
-constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-}
-
 namespace fs = std::filesystem;
 
 double paper_band_dps(std::size_t stage) {

@@ -1,13 +1,13 @@
 #include "bins/sim/gyro_model.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include "bins/sim/sim_random.hpp"
 
 namespace bins::sim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 // The drift term domega/sqrt(t) is singular at t = 0; the sensor's first
 // output comes one sample period after its time origin, so t is clamped to it.
 constexpr double kMinDriftTimeS = 0.04;
@@ -33,8 +33,8 @@ void GyroModel::start_run(std::uint64_t seed, std::uint32_t run) {
   rnd::seed_stream(rng_, seed, run, rnd::kSensor);
   const SimErrorModelParams& e = sim_.error_model;
   const bool tr = e.truncate_at_3sigma;
-  const double sa =
-      e.misalignment_units == AngleUnits::kRadians ? e.misalignment_sigma_deg * kPi / 180.0 : e.misalignment_sigma_deg;
+  const double sa = e.misalignment_units == AngleUnits::kRadians ? e.misalignment_sigma_deg * std::numbers::pi / 180.0
+                                                                 : e.misalignment_sigma_deg;
   Vec3 mu;
   for (int i = 0; i < 3; ++i) mu[i] = draw(rng_, e.scale_factor_sigma, tr);
   const double a_xy = draw(rng_, sa, tr), a_xz = draw(rng_, sa, tr), a_yx = draw(rng_, sa, tr);

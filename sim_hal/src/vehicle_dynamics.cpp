@@ -2,14 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "bins/sim/sim_random.hpp"
 
 namespace bins::sim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kG = 9.80665;  // m/s^2
 
 double draw(std::mt19937_64& rng, Range r) { return rnd::uniform(rng, r.lo, r.hi); }
@@ -173,12 +173,12 @@ void ModesPart::start(const Timeline& tl, std::mt19937_64& rng) {
     m.drift = m.kind == kSlosh ? draw(rng, dyn::kSloshDrift) : 0.0;
     rnd::gauss_pair(rng, m.x, &m.v);  // stationary start: the drawn RMS from lift-off
     m.x *= m.rms_dps;
-    m.v *= 2.0 * kPi * frequency_hz(m, 0.0) * m.rms_dps;
+    m.v *= 2.0 * std::numbers::pi * frequency_hz(m, 0.0) * m.rms_dps;
   }
 }
 
 void ModesPart::discretise(Mode& m, double f_hz, double dt) {
-  const double w = 2.0 * kPi * f_hz, sg = m.zeta * w, wd = w * std::sqrt(1.0 - m.zeta * m.zeta);
+  const double w = 2.0 * std::numbers::pi * f_hz, sg = m.zeta * w, wd = w * std::sqrt(1.0 - m.zeta * m.zeta);
   const double e = std::exp(-sg * dt), c = std::cos(wd * dt), s = std::sin(wd * dt);
   m.p11 = e * (c + sg / wd * s);
   m.p12 = e * s / wd;
@@ -270,13 +270,13 @@ Vec3 EventsPart::rate_dps(double t) const {
     for (int a = 0; a < 3; ++a) {
       if (dt > 12.0 * e.tau_s[a]) continue;  // below 1e-5 of the tip-off
       const double env = e.amp_dps[a] * std::exp(-dt / e.tau_s[a]);
-      r[a] += e.f_hz[a] > 0.0 ? env * std::cos(2.0 * kPi * e.f_hz[a] * dt) : env;
+      r[a] += e.f_hz[a] > 0.0 ? env * std::cos(2.0 * std::numbers::pi * e.f_hz[a] * dt) : env;
     }
   }
   for (std::size_t i = 0; i < num_gusts_; ++i) {
     const Gust& g = gust_[i];
     const double u = (t - g.t0) / g.len_s;
-    if (u > 0.0 && u < 1.0) r[g.axis] += 0.5 * g.peak_dps * (1.0 - std::cos(2.0 * kPi * u));
+    if (u > 0.0 && u < 1.0) r[g.axis] += 0.5 * g.peak_dps * (1.0 - std::cos(2.0 * std::numbers::pi * u));
   }
   if (roll_on_) {
     const double u = t - roll_.t0, len = roll_.len_s, ramp = roll_.ramp_s;

@@ -12,11 +12,12 @@
 
 #include "bins/estimation/flight_filter.hpp"
 #include "support/fp_traps.hpp"
+#include "support/sample_period.hpp"
 
 namespace bins {
 namespace {
 
-constexpr double kT = 0.04;
+using test_consts::kT;
 constexpr double kPad = 60.0;
 
 struct Rig {

@@ -6,11 +6,12 @@
 #include <random>
 
 #include "bins/estimation/paper_filter.hpp"
+#include "support/sample_period.hpp"
 
 namespace bins {
 namespace {
 
-constexpr double kT = 0.04;
+using test_consts::kT;
 
 FilterInput sample(double t, const Vec3& z, double pad_s = 0.0) {
   FilterInput in;

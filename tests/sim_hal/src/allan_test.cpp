@@ -18,11 +18,12 @@
 #include "bins/protocol/codec.hpp"
 #include "bins/sim/gyro_model.hpp"
 #include "replay_log.hpp"
+#include "support/sample_period.hpp"
 
 namespace bins::sim {
 namespace {
 
-constexpr double kT = 0.04;
+using test_consts::kT;
 
 struct Known {
   double n, b, k;  // deg/sqrt(s), deg/s, deg/s/sqrt(s)

@@ -11,11 +11,12 @@
 
 #include "bins/sim/gyro_model.hpp"
 #include "bins/sim/sim_random.hpp"
+#include "support/sample_period.hpp"
 
 namespace bins::sim {
 namespace {
 
-constexpr double kT = 0.04;
+using test_consts::kT;
 
 SimErrorModelParams only(void (*set)(SimErrorModelParams&)) {
   SimErrorModelParams e;

@@ -11,11 +11,12 @@
 #include <vector>
 
 #include "bins/sim/gyro_model.hpp"
+#include "support/sample_period.hpp"
 
 namespace bins::sim {
 namespace {
 
-constexpr double kT = 0.04;
+using test_consts::kT;
 constexpr double kEnd = 1029.0;
 
 SimDynamicsParams model(DynamicsModel m) {

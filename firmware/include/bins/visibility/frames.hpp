@@ -11,12 +11,13 @@
 //    above the plane normal to the geodetic vertical. Visible when
 //    elevation >= the station's mask.
 #include <cstddef>
+#include <numbers>
 
 #include "bins/visibility/sgp4.hpp"
 
 namespace bins::visibility {
 
-inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kDegPerRad = 180.0 / kPi;
 inline constexpr double kRadPerDeg = kPi / 180.0;
 // Mean sidereal rate of GMST 1982 (rad/s).

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,9 @@
 #include "bins/sim/sim_gyro_input.hpp"
 
 namespace bins::sim {
+
+// A statistic not computed (no samples in its window, or no such stage).
+inline constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 struct McOptions {
   Params params{};
