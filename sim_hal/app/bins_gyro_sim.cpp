@@ -17,7 +17,8 @@
 //   right after sample N+1. Random faults are drawn from their own stream
 //   seeded by --seed, so a run is reproducible; one-shots draw nothing. Every
 //   one-shot prints "bins-gyro-sim: inject KIND sample=N seq=S unix_s=T" on
-//   stderr when it takes effect (T = CLOCK_REALTIME, the clock candump uses).
+//   stderr when it takes effect (T = CLOCK_REALTIME, the clock candump uses),
+//   and "bins-gyro-sim: first sample unix_s=T" before the first sample.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <csignal>
@@ -280,6 +281,11 @@ int main(int argc, char** argv) {
 
   const std::uint64_t n = static_cast<std::uint64_t>(std::floor(total_s / period_s + 1e-9));
   const hal::MonoNs t0 = clock.now() + period_ns;
+  // When the first sample goes out, on the bus logger's clock: scripts time
+  // their actions from it, not from this program's launch (which takes 0.3-3 s
+  // in UML on a loaded host).
+  std::fprintf(stderr, "bins-gyro-sim: first sample unix_s=%.6f\n",
+               static_cast<double>(clock.utc_now() + period_ns) / 1e9);
   bool liftoff_sent = no_liftoff_command;
   std::uint8_t seq = 0;
   hal::CanFrame held;

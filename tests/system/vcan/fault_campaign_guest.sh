@@ -3,7 +3,7 @@
 # bins-fw + bins-gyro-sim run per row of tests/system/vcan/fault_campaign.toml, all in
 # this one boot. The host (fault_campaign.py plan) wrote OUT_DIR/plan.tsv:
 #   id <TAB> pad_s <TAB> duration_s <TAB> --faults spec <TAB> actions   ('-' = none)
-# actions: ';'-separated "T verb [arg]" (T = s after the sim started):
+# actions: ';'-separated "T verb [arg]" (T = s after the sim's first sample):
 #   down | up | del | add | send ID#DATA (cansend)
 # Each row leaves OUT_DIR/<id>/{run.log,fw.err,sim.err,fw.rc,sim.rc,events.txt,
 # vcan0_tx_packets.txt}.
@@ -16,7 +16,6 @@ cd "$O" || exit 2
 # 0.1-0.3 s in UML and would smear the injection times).
 mkfifo /run/fc-sleep && exec 8<>/run/fc-sleep || exit 2
 nap() { read -r -t "$1" -u 8; }
-now_us() { local t=$EPOCHREALTIME; echo $(( ${t/./} )); }
 sleep_until_us() {   # $1 = absolute time, us since the epoch
   local t=$EPOCHREALTIME r s
   r=$(( $1 - ${t/./} ))
@@ -46,9 +45,10 @@ run_row() {   # id pad dur faults actions
   fw_ready fw.err; nap 0.2
   local fargs=()
   [ -n "$faults" ] && fargs=(--faults "$faults")
-  local t0; t0=$(now_us)
   "$B/bins-gyro-sim" --iface vcan0 --profile paper2012 --seed 1 --pad-s "$pad" --duration-s "$dur" \
       "${fargs[@]}" 2>sim.err & local SP=$!
+  local t0=0
+  sim_started sim.err && t0=$SIM_T0_US
   local a t verb arg us
   IFS=';' read -r -a acts <<<"$actions"
   for a in "${acts[@]}"; do

@@ -71,3 +71,25 @@ fw_ready() {
   echo "fw_ready: no socketcan line in $1 after 5 s" >&2
   return 1
 }
+#   sim_started ERR_FILE waits (up to 10 s, without forking) for bins-gyro-sim's
+#                     "first sample unix_s=T" line and sets SIM_T0_US = T in us:
+#                     actions timed from the first sample, not from the launch
+#                     (0.3-3 s in UML on a loaded host: a command meant for
+#                     after lift-off otherwise lands on the pad)
+sim_started() {
+  local i line t
+  [ -e "/run/sim-started.$$" ] || { mkfifo "/run/sim-started.$$" && exec 4<>"/run/sim-started.$$"; }
+  for ((i = 0; i < 200; i++)); do
+    if [ -e "$1" ]; then
+      while IFS= read -r line; do
+        [[ $line == *": first sample unix_s="* ]] || continue
+        t=${line##*unix_s=}
+        SIM_T0_US=$(( ${t%.*} * 1000000 + 10#${t#*.} ))
+        return 0
+      done <"$1"
+    fi
+    read -r -t 0.05 -u 4
+  done
+  echo "sim_started: no 'first sample' line in $1 after 10 s" >&2
+  return 1
+}
