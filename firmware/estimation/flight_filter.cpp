@@ -45,6 +45,11 @@ V vsqrt(V a) { return V{std::sqrt(a[0]), std::sqrt(a[1])}; }
 // The halves of a 3-vector: (x, y) and (z, z) (the spare lane mirrors z, so
 // it never holds a value that could trap).
 V lanes(const Vec3& v, int h) { return h == 0 ? V{v[0], v[1]} : V{v[2], v[2]}; }
+// The start of every sum: -0.0 is the exact identity of + (x + -0.0 == x for
+// every x; +0.0 is not, as +0.0 + -0.0 = +0.0), so the compiler drops the
+// first addition. Each sum is the one started at +0.0, but for the sign of a
+// sum of -0.0 terms only (callgrind: -38 instructions a tick).
+constexpr V kSum0 = {-0.0, -0.0};
 
 // Lane constants of the likelihood (update) and of exp_nonpositive, read
 // through an opaque pointer: with the values in sight GCC stores each as one
@@ -124,7 +129,7 @@ template <bool D>
     }
     return;
   }
-  V rw{}, rb{}, rd{};
+  V rw = kSum0, rb = kSum0, rd = kSum0;
   for (int i = 0; i < M; ++i) {
     rw += a.mu[i] * a.xw[i];
     rb += a.mu[i] * a.xb[i];
@@ -134,7 +139,8 @@ template <bool D>
   // and their off-diagonal sums (u..). The own ones are recomputed where
   // used (same operations, same values): kept from the first loop they
   // outnumber the registers and go through the stack.
-  V u1{}, uw{}, ub{}, ud{}, uww{}, uwb{}, ubb{}, uwd{}, ubd{}, udd{};
+  V u1 = kSum0, uw = kSum0, ub = kSum0, uww = kSum0, uwb = kSum0, ubb = kSum0;
+  V ud = kSum0, uwd = kSum0, ubd = kSum0, udd = kSum0;
   for (int i = 0; i < M; ++i) {
     const V dw = a.xw[i] - rw, db = a.xb[i] - rb;
     const V o = c.off[i] * a.mu[i];
@@ -183,7 +189,7 @@ template <bool D>
 template <bool D>
 [[gnu::noinline]] void innovate(const FlightModels& __restrict a, const Consts& __restrict c, V z, double hd,
                                 FlightInnovation& __restrict v) {
-  V nu_mix{}, s_mix{};
+  V nu_mix = kSum0, s_mix = kSum0;
   for (int j = 0; j < M; ++j) {
     V phw = a.pww[j] + a.pwb[j], phb = a.pwb[j] + a.pbb[j], hx = a.xw[j] + a.xb[j];
     V s = phw + phb + c.r;
@@ -212,7 +218,7 @@ template <bool D>
     r[j] = v.nu[j] * v.nu[j] / v.s[j];
     rmin = vmin(rmin, r[j]);
   }
-  V lik[M], total{};
+  V lik[M], total = kSum0;
   for (int j = 0; j < M; ++j) {
     V phw = a.pww[j] + a.pwb[j], phb = a.pwb[j] + a.pbb[j], phd{};
     if constexpr (D) {
@@ -415,14 +421,14 @@ bool FlightFilter::agrees_with_run(int axis, double nu) const {
 void FlightFilter::combine() {
   for (int h = 0; h < 2; ++h) {
     const FlightModels& m = m_[h];
-    V w{}, sum{};
+    V w = kSum0, sum = kSum0;
     for (int j = 0; j < M; ++j) {
       w += m.mu[j] * m.xw[j];
       sum += m.mu[j];
     }
     const V is = 1.0 / sum;
     w *= is;
-    V pw{};
+    V pw = kSum0;
     for (int j = 0; j < M; ++j) {
       const V e = m.xw[j] - w;
       pw += m.mu[j] * (m.pww[j] + e * e);
