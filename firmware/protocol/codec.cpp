@@ -117,8 +117,9 @@ constexpr std::uint64_t nan_raw(const SignalDef& s) { return s.is_signed ? (1ull
   // Compare in double before converting so huge values cannot overflow the conversion.
   if (r <= static_cast<double>(lo)) return to_bits(s, lo);
   if (r >= static_cast<double>(hi)) return to_bits(s, hi);
-  std::int64_t v = round_i64(r);
-  return to_bits(s, v < lo ? lo : (v > hi ? hi : v));
+  // lo < r < hi with integer limits, and rounding is monotonic and keeps
+  // integers: lo <= round(r) <= hi, no clamp needed.
+  return to_bits(s, round_i64(r));
 }
 
 [[gnu::always_inline]] inline double raw_to_phys_in(const SignalDef& s, std::uint64_t raw) {

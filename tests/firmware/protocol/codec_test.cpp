@@ -2,6 +2,7 @@
 // paths, arbitrary input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -321,6 +322,41 @@ std::vector<double> probe_values(const pr::SignalDef& s, std::mt19937_64& rng) {
   return v;
 }
 }  // namespace
+
+// phys_to_raw against the plain formula, clamp(llround((v - offset) / factor),
+// raw(min), raw(max)), for every signal, on the values next to and at its
+// limits (the rounding alone must keep them in range) and random ones.
+TEST(Codec, PhysToRawIsTheClampedRoundedRawAtTheLimits) {
+  std::mt19937_64 rng(13);
+  int checked = 0;
+  for (std::size_t m = 0; m < pr::kNumMessages; ++m) {
+    const auto& d = pr::message_def(static_cast<pr::Message>(m));
+    for (std::size_t i = 0; i < d.num_signals; ++i) {
+      const pr::SignalDef& s = d.signals[i];
+      const auto raw_of = [&](double v) { return std::llround((v - s.offset) / s.factor); };
+      const long long lo = raw_of(s.min), hi = raw_of(s.max);
+      const std::uint64_t bits = s.length >= 64 ? ~0ull : (1ull << s.length) - 1;
+      std::vector<double> v = {s.min,
+                               s.max,
+                               std::nextafter(s.min, s.max),
+                               std::nextafter(s.max, s.min),
+                               s.min + 0.4999 * s.factor,
+                               s.max - 0.4999 * s.factor,
+                               s.min + 0.5 * s.factor,
+                               s.max - 0.5 * s.factor,
+                               std::nextafter(s.min, -1e300),
+                               std::nextafter(s.max, 1e300)};
+      std::uniform_real_distribution<double> u(s.min, s.max);
+      for (int k = 0; k < 200; ++k) v.push_back(u(rng));
+      for (double x : v) {
+        const long long want = std::clamp(raw_of(x), lo, hi);
+        ASSERT_EQ(pr::phys_to_raw(s, x), static_cast<std::uint64_t>(want) & bits) << s.name << " at " << x;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 30 * 210);
+}
 
 TEST(Codec, EncodersAgreeWithTheGenericPrimitives) {
   std::mt19937_64 rng(11);
