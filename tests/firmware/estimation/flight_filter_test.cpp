@@ -113,6 +113,20 @@ TEST(FlightFilter, ARealDeviationFromTheProgrammeIsFollowedWithAnHonestSigma) {
   EXPECT_LT(misses, n / 50) << "error beyond 3 sigma in " << misses << " of " << n;
 }
 
+TEST(FlightFilter, ItsSigmaIsExactlyThatOfItsPublishedCovariance) {
+  // sigma_dps() is computed from the axes' variances, not from the 3x3: the
+  // same numbers, bit for bit, on the pad and through the programme's steps.
+  Rig r;
+  int compared = 0;
+  for (int k = 1; k <= tick_at(12.0); k += (k < pad_samples() - 5 ? 50 : 1)) {
+    r.step(k, Vec3(0.3, -0.2, 0.1));
+    const Vec3 want = RateFilter::sigma_of(r.f.rate_covariance_dps2().diagonal());
+    for (int i = 0; i < 3; ++i) ASSERT_EQ(r.sigma()[i], want[i]) << "step " << k << " axis " << i;
+    ++compared;
+  }
+  EXPECT_GT(compared, 300);
+}
+
 TEST(FlightFilter, IsolatedOutlierIsGatedAndCountedOutliersBurstStaysRejected) {
   Rig r;
   for (int k = 1; k < tick_at(20.0); ++k) (void)r.step(k);

@@ -110,6 +110,7 @@ class FlightFilter final : public RateFilter {
   StepResult step(const FilterInput& in) override;
   Vec3 rate_dps() const override;
   Mat3 rate_covariance_dps2() const override;  // diagonal: each axis' mixture variance
+  Vec3 sigma_dps() const override { return sigma_of(Vec3(ax_[0].pw, ax_[1].pw, ax_[2].pw)); }
   bool aligned() const override { return aligned_; }
   bool reopened_last_step() const override { return reopened_; }
   bool manoeuvre() const override { return manoeuvre_; }

@@ -60,7 +60,11 @@ class RateFilter {
   // Estimated rate and its published covariance (consider terms included).
   virtual Vec3 rate_dps() const = 0;
   virtual Mat3 rate_covariance_dps2() const = 0;
-  Vec3 sigma_dps() const { return rate_covariance_dps2().diagonal().cwiseMax(0.0).cwiseSqrt(); }
+  // The published sigma: sqrt of the covariance's diagonal (a negative as 0).
+  // A filter that keeps its variances may override it with sigma_of() of them
+  // (the same values without building the 3x3 on every publish).
+  virtual Vec3 sigma_dps() const { return sigma_of(rate_covariance_dps2().diagonal()); }
+  static Vec3 sigma_of(const Vec3& variance_dps2) { return variance_dps2.cwiseMax(0.0).cwiseSqrt(); }
   // True when the pad alignment has converged (flight filters); paper: always.
   virtual bool aligned() const = 0;
   // True if the last step re-opened the covariance (restart / persistent motion).
