@@ -22,6 +22,7 @@ namespace {
 constexpr int M = kFlightModels;
 constexpr double kMinProbability = 1e-12;  // keeps every model reachable (mixing divides by it)
 constexpr int kCheckEvery = 25;            // full covariance check period, samples (1 s)
+constexpr double kMuSumTolerance = 1e-6;   // |sum of the model probabilities - 1| beyond it: repaired
 // The executive owns the sensor's range (executive.max_abs_rate_dps); this
 // only keeps absurd inputs out of the arithmetic (no overflow in nu^2).
 constexpr double kMaxInputDps = 1e6;
@@ -443,6 +444,28 @@ void FlightFilter::combine() {
   }
 }
 
+bool FlightFilter::models_sound() const {
+  for (const Axis& x : ax_) {
+    if (!std::isfinite(x.consider_var) || !std::isfinite(x.w_ref)) return false;
+  }
+  // x - x == 0 exactly when x is finite (inf and NaN give NaN); the sum is
+  // check()'s, in its order.
+  const V zero{};
+  VI bad{};
+  for (const FlightModels& a : m_) {
+    V mu_sum = kSum0;
+    for (int j = 0; j < M; ++j) {
+      const V sum = a.xw[j] + a.xb[j] + a.xd[j] + a.pww[j] + a.pwb[j] + a.pbb[j] + a.pwd[j] + a.pbd[j] + a.pdd[j];
+      bad |= ~(sum - sum == zero) | (a.pww[j] < zero) | (a.pbb[j] < zero) | (a.pdd[j] < zero);
+      bad |= ~(a.mu[j] - a.mu[j] == zero) | (a.mu[j] < zero);
+      mu_sum += a.mu[j];
+    }
+    const V e = mu_sum - splat(1.0);
+    bad |= ~((e < splat(kMuSumTolerance)) & (e > splat(-kMuSumTolerance)));
+  }
+  return (bad[0] | bad[1]) == 0;
+}
+
 void FlightFilter::check() {
   // Variances bounded above by max; a negative variance or a non-finite value
   // (NaN/inf propagate into the sum) is a numerical fault, counted: a faulty
@@ -451,6 +474,17 @@ void FlightFilter::check() {
   // from the quiet one. Never clamped to zero: a repaired model must not be
   // overconfident.
   const double top = params_.max_variance_dps2;
+  if (models_sound()) {
+    // The common case: nothing to repair, only the bound (vmin is std::min on
+    // finite values; the spare lane, the same arithmetic as z, stays z).
+    for (FlightModels& a : m_) {
+      for (int j = 0; j < M; ++j) {
+        a.pww[j] = vmin(a.pww[j], splat(top));
+        a.pbb[j] = vmin(a.pbb[j], splat(top));
+      }
+    }
+    return;
+  }
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(ax_[i].consider_var) || !std::isfinite(ax_[i].w_ref)) {
       ++counters_.covariance_repairs;
@@ -491,7 +525,7 @@ void FlightFilter::check() {
       mu_bad = mu_bad || !std::isfinite(a.mu[j][l]) || a.mu[j][l] < 0.0;
       mu_sum += a.mu[j][l];
     }
-    if (mu_bad || !(std::abs(mu_sum - 1.0) < 1e-6)) {
+    if (mu_bad || !(std::abs(mu_sum - 1.0) < kMuSumTolerance)) {
       ++counters_.covariance_repairs;
       for (int j = 0; j < M; ++j) a.mu[j][l] = 1.0 / M;
     }

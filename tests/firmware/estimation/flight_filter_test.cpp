@@ -205,6 +205,11 @@ class FlightFilterProbe {
     FlightModels& m = f.m_[FlightFilter::half(axis)];
     m.pww[model][FlightFilter::lane(axis)] = nan ? std::numeric_limits<double>::quiet_NaN() : -1.0;
   }
+  // The element of `axis` in a model array of its half (e.g. &FlightModels::pdd).
+  using Field = std::array<FlightModels::V, kFlightModels> FlightModels::*;
+  static double& at(FlightFilter& f, Field e, int model, int axis) {
+    return (f.m_[FlightFilter::half(axis)].*e)[model][FlightFilter::lane(axis)];
+  }
 };
 
 namespace {
@@ -223,6 +228,28 @@ TEST(FlightFilter, ACorruptedCovarianceIsRepairedAndCounted) {
     EXPECT_TRUE(std::isfinite(r.f.rate_dps()[1]));
     EXPECT_TRUE(std::isfinite(r.sigma()[1]));
     EXPECT_LT(std::abs(r.f.rate_dps()[1] - r.truth[1]), 0.1);
+  }
+}
+
+TEST(FlightFilter, EveryKindOfCorruptionIsFoundWithinASecond) {
+  // What check() tests (a non-finite element, a negative variance, unsound
+  // probabilities), on every axis: found and repaired within its period.
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  const std::pair<FlightFilterProbe::Field, double> kinds[] = {{&FlightModels::xb, inf},   {&FlightModels::pbb, -1.0},
+                                                               {&FlightModels::pdd, -1.0}, {&FlightModels::pwb, nan},
+                                                               {&FlightModels::mu, nan},   {&FlightModels::mu, -0.5}};
+  for (const auto& [field, value] : kinds) {
+    for (int axis = 0; axis < 3; ++axis) {
+      Rig r;
+      for (int k = 1; k <= tick_at(5.0); ++k) (void)r.step(k);
+      {
+        const test::ScopedFpTrapsOff traps_off;
+        FlightFilterProbe::at(r.f, field, kModelKick, axis) = value;
+        for (int k = tick_at(5.0) + 1; k <= tick_at(6.0); ++k) (void)r.step(k);
+      }
+      EXPECT_GE(r.f.counters().covariance_repairs, 1u) << "axis " << axis << " value " << value;
+      for (int i = 0; i < 3; ++i) EXPECT_TRUE(std::isfinite(r.sigma()[i]));
+    }
   }
 }
 

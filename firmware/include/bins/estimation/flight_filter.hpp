@@ -154,6 +154,8 @@ class FlightFilter final : public RateFilter {
   static constexpr int lane(int axis) { return axis % 2; }
   void combine();
   void check();
+  // check()'s tests on all models and axes at once: true if none needs a repair.
+  bool models_sound() const;
   double drift_regressor(const FilterInput& in) const;
 
   FlightFilterParams params_{};
