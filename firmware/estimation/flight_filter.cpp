@@ -255,6 +255,8 @@ FlightFilter::FlightFilter() {
 }
 
 void FlightFilter::set_consts() {
+  consider_sf2_ = sq(params_.scale_factor_sigma);
+  consider_ma2_ = sq(params_.misalignment_sigma_rad);
   consts_.r = splat(params_.measurement_noise_dps2);
   consts_.phi = splat(gm_phi_);
   consts_.phi2 = splat(gm_phi_ * gm_phi_);
@@ -379,16 +381,17 @@ void FlightFilter::add_consider() {
   // bias variance, added as the rates move away from their aligned values.
   const double d0 = sq(ax_[0].w - ax_[0].w_ref), d1 = sq(ax_[1].w - ax_[1].w_ref), d2 = sq(ax_[2].w - ax_[2].w_ref);
   const double all = d0 + d1 + d2;
-  const double sf2 = sq(params_.scale_factor_sigma), ma2 = sq(params_.misalignment_sigma_rad);
   const double dw2[3] = {d0, d1, d2};
   Vec3 add = Vec3::Zero();
+  bool grew = false;
   for (int i = 0; i < 3; ++i) {
-    const double cv = sf2 * dw2[i] + ma2 * (all - dw2[i]);
+    const double cv = consider_sf2_ * dw2[i] + consider_ma2_ * (all - dw2[i]);
     if (cv <= ax_[i].consider_var) continue;
     add[i] = cv - ax_[i].consider_var;
     ax_[i].consider_var = cv;
+    grew = true;
   }
-  if (add.isZero()) return;
+  if (!grew) return;
   for (int h = 0; h < 2; ++h) {
     for (int j = 0; j < M; ++j) m_[h].pbb[j] += lanes(add, h);
   }

@@ -138,7 +138,7 @@ class FlightFilter final : public RateFilter {
     double consider_var = 0.0;  // consider variance already given to the bias
   };
 
-  void set_consts();  // consts_ from the members above it (configure, constructor)
+  void set_consts();  // consts_, consider_*_ from params_ and the members above (configure, constructor)
   void apply_event(int stage);
   void add_consider();
   // D: the drift coefficient is estimated (a third state per model).
@@ -168,7 +168,8 @@ class FlightFilter final : public RateFilter {
   bool drift_ = false;                  // the drift term is modelled
   est_detail::Lanes unmodelled_var_{};  // manoeuvre_unmodelled_sigma_dps^2
   FlightConsts consts_{};
-  std::array<FlightModels, 2> m_{};  // axes (x, y) and (z, spare)
+  double consider_sf2_ = 0.0, consider_ma2_ = 0.0;  // the consider terms' scale_factor_sigma^2, misalignment^2 (rad^2)
+  std::array<FlightModels, 2> m_{};                 // axes (x, y) and (z, spare)
   std::array<Axis, 3> ax_{};
   est_detail::StageTracker stages_{};
   Vec3 applied_nominal_ = Vec3::Zero();  // programme rate already applied to the state
