@@ -37,11 +37,11 @@ namespace est_detail {
 
 inline bool finite_in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 
+// Every element finite and within +-max_abs (finite): one quiet compare per
+// element (false for NaN without raising FE_INVALID; inf is beyond max_abs).
 inline bool finite_vec(const Vec3& v, double max_abs) {
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(v[i]) || std::abs(v[i]) > max_abs) return false;
-  }
-  return true;
+  return std::islessequal(std::abs(v[0]), max_abs) && std::islessequal(std::abs(v[1]), max_abs) &&
+         std::islessequal(std::abs(v[2]), max_abs);
 }
 
 inline bool program_ok(const FlightProgram& p) {
