@@ -22,6 +22,7 @@ namespace {
 constexpr int M = kFlightModels;
 constexpr double kMinProbability = 1e-12;  // keeps every model reachable (mixing divides by it)
 constexpr int kCheckEvery = 25;            // full covariance check period, samples (1 s)
+constexpr double kMuSumTolerance = 1e-6;   // |sum of the model probabilities - 1| beyond it: repaired
 // The executive owns the sensor's range (executive.max_abs_rate_dps); this
 // only keeps absurd inputs out of the arithmetic (no overflow in nu^2).
 constexpr double kMaxInputDps = 1e6;
@@ -45,6 +46,11 @@ V vsqrt(V a) { return V{std::sqrt(a[0]), std::sqrt(a[1])}; }
 // The halves of a 3-vector: (x, y) and (z, z) (the spare lane mirrors z, so
 // it never holds a value that could trap).
 V lanes(const Vec3& v, int h) { return h == 0 ? V{v[0], v[1]} : V{v[2], v[2]}; }
+// The start of every sum: -0.0 is the exact identity of + (x + -0.0 == x for
+// every x; +0.0 is not, as +0.0 + -0.0 = +0.0), so the compiler drops the
+// first addition. Each sum is the one started at +0.0, but for the sign of a
+// sum of -0.0 terms only (callgrind: -38 instructions a tick).
+constexpr V kSum0 = {-0.0, -0.0};
 
 // Lane constants of the likelihood (update) and of exp_nonpositive, read
 // through an opaque pointer: with the values in sight GCC stores each as one
@@ -124,7 +130,7 @@ template <bool D>
     }
     return;
   }
-  V rw{}, rb{}, rd{};
+  V rw = kSum0, rb = kSum0, rd = kSum0;
   for (int i = 0; i < M; ++i) {
     rw += a.mu[i] * a.xw[i];
     rb += a.mu[i] * a.xb[i];
@@ -134,7 +140,8 @@ template <bool D>
   // and their off-diagonal sums (u..). The own ones are recomputed where
   // used (same operations, same values): kept from the first loop they
   // outnumber the registers and go through the stack.
-  V u1{}, uw{}, ub{}, ud{}, uww{}, uwb{}, ubb{}, uwd{}, ubd{}, udd{};
+  V u1 = kSum0, uw = kSum0, ub = kSum0, uww = kSum0, uwb = kSum0, ubb = kSum0;
+  V ud = kSum0, uwd = kSum0, ubd = kSum0, udd = kSum0;
   for (int i = 0; i < M; ++i) {
     const V dw = a.xw[i] - rw, db = a.xb[i] - rb;
     const V o = c.off[i] * a.mu[i];
@@ -183,7 +190,7 @@ template <bool D>
 template <bool D>
 [[gnu::noinline]] void innovate(const FlightModels& __restrict a, const Consts& __restrict c, V z, double hd,
                                 FlightInnovation& __restrict v) {
-  V nu_mix{}, s_mix{};
+  V nu_mix = kSum0, s_mix = kSum0;
   for (int j = 0; j < M; ++j) {
     V phw = a.pww[j] + a.pwb[j], phb = a.pwb[j] + a.pbb[j], hx = a.xw[j] + a.xb[j];
     V s = phw + phb + c.r;
@@ -212,7 +219,7 @@ template <bool D>
     r[j] = v.nu[j] * v.nu[j] / v.s[j];
     rmin = vmin(rmin, r[j]);
   }
-  V lik[M], total{};
+  V lik[M], total = kSum0;
   for (int j = 0; j < M; ++j) {
     V phw = a.pww[j] + a.pwb[j], phb = a.pwb[j] + a.pbb[j], phd{};
     if constexpr (D) {
@@ -248,6 +255,8 @@ FlightFilter::FlightFilter() {
 }
 
 void FlightFilter::set_consts() {
+  consider_sf2_ = sq(params_.scale_factor_sigma);
+  consider_ma2_ = sq(params_.misalignment_sigma_rad);
   consts_.r = splat(params_.measurement_noise_dps2);
   consts_.phi = splat(gm_phi_);
   consts_.phi2 = splat(gm_phi_ * gm_phi_);
@@ -372,16 +381,17 @@ void FlightFilter::add_consider() {
   // bias variance, added as the rates move away from their aligned values.
   const double d0 = sq(ax_[0].w - ax_[0].w_ref), d1 = sq(ax_[1].w - ax_[1].w_ref), d2 = sq(ax_[2].w - ax_[2].w_ref);
   const double all = d0 + d1 + d2;
-  const double sf2 = sq(params_.scale_factor_sigma), ma2 = sq(params_.misalignment_sigma_rad);
   const double dw2[3] = {d0, d1, d2};
   Vec3 add = Vec3::Zero();
+  bool grew = false;
   for (int i = 0; i < 3; ++i) {
-    const double cv = sf2 * dw2[i] + ma2 * (all - dw2[i]);
+    const double cv = consider_sf2_ * dw2[i] + consider_ma2_ * (all - dw2[i]);
     if (cv <= ax_[i].consider_var) continue;
     add[i] = cv - ax_[i].consider_var;
     ax_[i].consider_var = cv;
+    grew = true;
   }
-  if (add.isZero()) return;
+  if (!grew) return;
   for (int h = 0; h < 2; ++h) {
     for (int j = 0; j < M; ++j) m_[h].pbb[j] += lanes(add, h);
   }
@@ -415,14 +425,14 @@ bool FlightFilter::agrees_with_run(int axis, double nu) const {
 void FlightFilter::combine() {
   for (int h = 0; h < 2; ++h) {
     const FlightModels& m = m_[h];
-    V w{}, sum{};
+    V w = kSum0, sum = kSum0;
     for (int j = 0; j < M; ++j) {
       w += m.mu[j] * m.xw[j];
       sum += m.mu[j];
     }
     const V is = 1.0 / sum;
     w *= is;
-    V pw{};
+    V pw = kSum0;
     for (int j = 0; j < M; ++j) {
       const V e = m.xw[j] - w;
       pw += m.mu[j] * (m.pww[j] + e * e);
@@ -437,6 +447,28 @@ void FlightFilter::combine() {
   }
 }
 
+bool FlightFilter::models_sound() const {
+  for (const Axis& x : ax_) {
+    if (!std::isfinite(x.consider_var) || !std::isfinite(x.w_ref)) return false;
+  }
+  // x - x == 0 exactly when x is finite (inf and NaN give NaN); the sum is
+  // check()'s, in its order.
+  const V zero{};
+  VI bad{};
+  for (const FlightModels& a : m_) {
+    V mu_sum = kSum0;
+    for (int j = 0; j < M; ++j) {
+      const V sum = a.xw[j] + a.xb[j] + a.xd[j] + a.pww[j] + a.pwb[j] + a.pbb[j] + a.pwd[j] + a.pbd[j] + a.pdd[j];
+      bad |= ~(sum - sum == zero) | (a.pww[j] < zero) | (a.pbb[j] < zero) | (a.pdd[j] < zero);
+      bad |= ~(a.mu[j] - a.mu[j] == zero) | (a.mu[j] < zero);
+      mu_sum += a.mu[j];
+    }
+    const V e = mu_sum - splat(1.0);
+    bad |= ~((e < splat(kMuSumTolerance)) & (e > splat(-kMuSumTolerance)));
+  }
+  return (bad[0] | bad[1]) == 0;
+}
+
 void FlightFilter::check() {
   // Variances bounded above by max; a negative variance or a non-finite value
   // (NaN/inf propagate into the sum) is a numerical fault, counted: a faulty
@@ -445,6 +477,17 @@ void FlightFilter::check() {
   // from the quiet one. Never clamped to zero: a repaired model must not be
   // overconfident.
   const double top = params_.max_variance_dps2;
+  if (models_sound()) {
+    // The common case: nothing to repair, only the bound (vmin is std::min on
+    // finite values; the spare lane, the same arithmetic as z, stays z).
+    for (FlightModels& a : m_) {
+      for (int j = 0; j < M; ++j) {
+        a.pww[j] = vmin(a.pww[j], splat(top));
+        a.pbb[j] = vmin(a.pbb[j], splat(top));
+      }
+    }
+    return;
+  }
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(ax_[i].consider_var) || !std::isfinite(ax_[i].w_ref)) {
       ++counters_.covariance_repairs;
@@ -485,7 +528,7 @@ void FlightFilter::check() {
       mu_bad = mu_bad || !std::isfinite(a.mu[j][l]) || a.mu[j][l] < 0.0;
       mu_sum += a.mu[j][l];
     }
-    if (mu_bad || !(std::abs(mu_sum - 1.0) < 1e-6)) {
+    if (mu_bad || !(std::abs(mu_sum - 1.0) < kMuSumTolerance)) {
       ++counters_.covariance_repairs;
       for (int j = 0; j < M; ++j) a.mu[j][l] = 1.0 / M;
     }

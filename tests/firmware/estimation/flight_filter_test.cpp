@@ -113,6 +113,20 @@ TEST(FlightFilter, ARealDeviationFromTheProgrammeIsFollowedWithAnHonestSigma) {
   EXPECT_LT(misses, n / 50) << "error beyond 3 sigma in " << misses << " of " << n;
 }
 
+TEST(FlightFilter, ItsSigmaIsExactlyThatOfItsPublishedCovariance) {
+  // sigma_dps() is computed from the axes' variances, not from the 3x3: the
+  // same numbers, bit for bit, on the pad and through the programme's steps.
+  Rig r;
+  int compared = 0;
+  for (int k = 1; k <= tick_at(12.0); k += (k < pad_samples() - 5 ? 50 : 1)) {
+    r.step(k, Vec3(0.3, -0.2, 0.1));
+    const Vec3 want = RateFilter::sigma_of(r.f.rate_covariance_dps2().diagonal());
+    for (int i = 0; i < 3; ++i) ASSERT_EQ(r.sigma()[i], want[i]) << "step " << k << " axis " << i;
+    ++compared;
+  }
+  EXPECT_GT(compared, 300);
+}
+
 TEST(FlightFilter, IsolatedOutlierIsGatedAndCountedOutliersBurstStaysRejected) {
   Rig r;
   for (int k = 1; k < tick_at(20.0); ++k) (void)r.step(k);
@@ -191,6 +205,11 @@ class FlightFilterProbe {
     FlightModels& m = f.m_[FlightFilter::half(axis)];
     m.pww[model][FlightFilter::lane(axis)] = nan ? std::numeric_limits<double>::quiet_NaN() : -1.0;
   }
+  // The element of `axis` in a model array of its half (e.g. &FlightModels::pdd).
+  using Field = std::array<FlightModels::V, kFlightModels> FlightModels::*;
+  static double& at(FlightFilter& f, Field e, int model, int axis) {
+    return (f.m_[FlightFilter::half(axis)].*e)[model][FlightFilter::lane(axis)];
+  }
 };
 
 namespace {
@@ -209,6 +228,28 @@ TEST(FlightFilter, ACorruptedCovarianceIsRepairedAndCounted) {
     EXPECT_TRUE(std::isfinite(r.f.rate_dps()[1]));
     EXPECT_TRUE(std::isfinite(r.sigma()[1]));
     EXPECT_LT(std::abs(r.f.rate_dps()[1] - r.truth[1]), 0.1);
+  }
+}
+
+TEST(FlightFilter, EveryKindOfCorruptionIsFoundWithinASecond) {
+  // What check() tests (a non-finite element, a negative variance, unsound
+  // probabilities), on every axis: found and repaired within its period.
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  const std::pair<FlightFilterProbe::Field, double> kinds[] = {{&FlightModels::xb, inf},   {&FlightModels::pbb, -1.0},
+                                                               {&FlightModels::pdd, -1.0}, {&FlightModels::pwb, nan},
+                                                               {&FlightModels::mu, nan},   {&FlightModels::mu, -0.5}};
+  for (const auto& [field, value] : kinds) {
+    for (int axis = 0; axis < 3; ++axis) {
+      Rig r;
+      for (int k = 1; k <= tick_at(5.0); ++k) (void)r.step(k);
+      {
+        const test::ScopedFpTrapsOff traps_off;
+        FlightFilterProbe::at(r.f, field, kModelKick, axis) = value;
+        for (int k = tick_at(5.0) + 1; k <= tick_at(6.0); ++k) (void)r.step(k);
+      }
+      EXPECT_GE(r.f.counters().covariance_repairs, 1u) << "axis " << axis << " value " << value;
+      for (int i = 0; i < 3; ++i) EXPECT_TRUE(std::isfinite(r.sigma()[i]));
+    }
   }
 }
 

@@ -110,6 +110,7 @@ class FlightFilter final : public RateFilter {
   StepResult step(const FilterInput& in) override;
   Vec3 rate_dps() const override;
   Mat3 rate_covariance_dps2() const override;  // diagonal: each axis' mixture variance
+  Vec3 sigma_dps() const override { return sigma_of(Vec3(ax_[0].pw, ax_[1].pw, ax_[2].pw)); }
   bool aligned() const override { return aligned_; }
   bool reopened_last_step() const override { return reopened_; }
   bool manoeuvre() const override { return manoeuvre_; }
@@ -137,7 +138,7 @@ class FlightFilter final : public RateFilter {
     double consider_var = 0.0;  // consider variance already given to the bias
   };
 
-  void set_consts();  // consts_ from the members above it (configure, constructor)
+  void set_consts();  // consts_, consider_*_ from params_ and the members above (configure, constructor)
   void apply_event(int stage);
   void add_consider();
   // D: the drift coefficient is estimated (a third state per model).
@@ -153,6 +154,8 @@ class FlightFilter final : public RateFilter {
   static constexpr int lane(int axis) { return axis % 2; }
   void combine();
   void check();
+  // check()'s tests on all models and axes at once: true if none needs a repair.
+  bool models_sound() const;
   double drift_regressor(const FilterInput& in) const;
 
   FlightFilterParams params_{};
@@ -165,7 +168,8 @@ class FlightFilter final : public RateFilter {
   bool drift_ = false;                  // the drift term is modelled
   est_detail::Lanes unmodelled_var_{};  // manoeuvre_unmodelled_sigma_dps^2
   FlightConsts consts_{};
-  std::array<FlightModels, 2> m_{};  // axes (x, y) and (z, spare)
+  double consider_sf2_ = 0.0, consider_ma2_ = 0.0;  // the consider terms' scale_factor_sigma^2, misalignment^2 (rad^2)
+  std::array<FlightModels, 2> m_{};                 // axes (x, y) and (z, spare)
   std::array<Axis, 3> ax_{};
   est_detail::StageTracker stages_{};
   Vec3 applied_nominal_ = Vec3::Zero();  // programme rate already applied to the state
