@@ -205,10 +205,12 @@ class FlightFilterProbe {
     FlightModels& m = f.m_[FlightFilter::half(axis)];
     m.pww[model][FlightFilter::lane(axis)] = nan ? std::numeric_limits<double>::quiet_NaN() : -1.0;
   }
-  // The element of `axis` in a model array of its half (e.g. &FlightModels::pdd).
+  // Sets the element of `axis` in a model array of its half (e.g.
+  // &FlightModels::pdd). A setter, not a reference: Clang binds no reference
+  // to an element of a vector-extension type.
   using Field = std::array<FlightModels::V, kFlightModels> FlightModels::*;
-  static double& at(FlightFilter& f, Field e, int model, int axis) {
-    return (f.m_[FlightFilter::half(axis)].*e)[model][FlightFilter::lane(axis)];
+  static void set(FlightFilter& f, Field e, int model, int axis, double value) {
+    (f.m_[FlightFilter::half(axis)].*e)[model][FlightFilter::lane(axis)] = value;
   }
 };
 
@@ -244,7 +246,7 @@ TEST(FlightFilter, EveryKindOfCorruptionIsFoundWithinASecond) {
       for (int k = 1; k <= tick_at(5.0); ++k) (void)r.step(k);
       {
         const test::ScopedFpTrapsOff traps_off;
-        FlightFilterProbe::at(r.f, field, kModelKick, axis) = value;
+        FlightFilterProbe::set(r.f, field, kModelKick, axis, value);
         for (int k = tick_at(5.0) + 1; k <= tick_at(6.0); ++k) (void)r.step(k);
       }
       EXPECT_GE(r.f.counters().covariance_repairs, 1u) << "axis " << axis << " value " << value;
