@@ -459,7 +459,9 @@ bool FlightFilter::models_sound() const {
     V mu_sum = kSum0;
     for (int j = 0; j < M; ++j) {
       const V sum = a.xw[j] + a.xb[j] + a.xd[j] + a.pww[j] + a.pwb[j] + a.pbb[j] + a.pwd[j] + a.pbd[j] + a.pdd[j];
+      // NOLINTNEXTLINE(misc-redundant-expression): x - x is the finiteness test above
       bad |= ~(sum - sum == zero) | (a.pww[j] < zero) | (a.pbb[j] < zero) | (a.pdd[j] < zero);
+      // NOLINTNEXTLINE(misc-redundant-expression): the same test on the weight
       bad |= ~(a.mu[j] - a.mu[j] == zero) | (a.mu[j] < zero);
       mu_sum += a.mu[j];
     }
