@@ -50,6 +50,7 @@ case "$S" in
   qemu)    "${SIM[@]}" --pad-s 4 --duration-s 14 2>sim.err ;;
   flood)   "${SIM[@]}" --pad-s 4 --duration-s 13 --faults flood:6+5@4000 2>sim.err ;;
   updown)  "${SIM[@]}" --pad-s 4 --duration-s 20 2>sim.err & SP=$!
+           sim_started sim.err   # the actions count from the first sample, not the launch
            nap 7;  ip link set vcan0 down; echo "down $(date +%s.%N)" >events.txt
            nap 1.5; ip link set vcan0 up;  echo "up $(date +%s.%N)" >>events.txt
            nap 3.5; ip link del vcan0;     echo "del $(date +%s.%N)" >>events.txt
