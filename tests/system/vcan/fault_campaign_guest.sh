@@ -12,10 +12,7 @@ set -u
 . "$(cd "$(dirname "$0")" && pwd)/platform_probe.sh"
 B=$(cd "$1" && pwd) O=$(cd "$2" && pwd) || exit 2
 cd "$O" || exit 2
-# Sleeping with `read -t` on a private fifo: no fork (a fork+exec costs
-# 0.1-0.3 s in UML and would smear the injection times).
-mkfifo /run/fc-sleep && exec 8<>/run/fc-sleep || exit 2
-nap() { read -r -t "$1" -u 8; }
+# nap (platform_probe.sh): sleeps without a fork.
 sleep_until_us() {   # $1 = absolute time, us since the epoch
   local t=$EPOCHREALTIME r s
   r=$(( $1 - ${t/./} ))

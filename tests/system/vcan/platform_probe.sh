@@ -26,7 +26,6 @@ probe_start() {
   cyclictest -m -p "$BINS_REF_PRIO" -i 5000 -q -c 1 --spike=1000 --spike-nodes=400000 >"$1" 2>&1 &
   PROBE_PID=$!
   local i
-  [ -e "/run/probe-wait.$$" ] || { mkfifo "/run/probe-wait.$$" && exec 5<>"/run/probe-wait.$$"; }
   for ((i = 0; i < PROBE_START_S * 20; i++)); do
     _probe_wakes "$PROBE_PID"
     if [ "$PROBE_WAKES" -ge "$PROBE_WARM_WAKES" ]; then
@@ -34,7 +33,7 @@ probe_start() {
       return 0
     fi
     kill -0 "$PROBE_PID" 2>/dev/null || break
-    read -r -t 0.05 -u 5
+    _nap 0.05
   done
   echo "probe_start: cyclictest (pid $PROBE_PID) not measuring after ${PROBE_START_S} s ($PROBE_WAKES wake-ups)" >&2
   echo "nostart $EPOCHREALTIME" >>"$1.span"
@@ -62,12 +61,7 @@ probe_stop() {
 #                     sensor does not send before the firmware listens: a
 #                     start-up takes 0.3-2 s in UML on a loaded host
 fw_ready() {
-  local i line
-  [ -e "/run/fw-ready.$$" ] || { mkfifo "/run/fw-ready.$$" && exec 6<>"/run/fw-ready.$$"; }
-  for ((i = 0; i < 100; i++)); do
-    [ -e "$1" ] && while IFS= read -r line; do [[ $line == *": socketcan "* ]] && return 0; done <"$1"
-    read -r -t 0.05 -u 6
-  done
+  _await_line "$1" '*: socketcan *' 100 && return 0
   echo "fw_ready: no socketcan line in $1 after 5 s" >&2
   return 1
 }
@@ -77,19 +71,35 @@ fw_ready() {
 #                     (0.3-3 s in UML on a loaded host: a command meant for
 #                     after lift-off otherwise lands on the pad)
 sim_started() {
-  local i line t
-  [ -e "/run/sim-started.$$" ] || { mkfifo "/run/sim-started.$$" && exec 4<>"/run/sim-started.$$"; }
-  for ((i = 0; i < 200; i++)); do
+  if ! _await_line "$1" '*: first sample unix_s=*' 200; then
+    echo "sim_started: no 'first sample' line in $1 after 10 s" >&2
+    return 1
+  fi
+  local t=${AWAIT_LINE##*unix_s=}
+  SIM_T0_US=$(( ${t%.*} * 1000000 + 10#${t#*.} ))
+}
+# _await_line FILE GLOB N: waits up to N x 50 ms for a line of FILE matching
+# GLOB and sets AWAIT_LINE to it; 1 when none came.
+_await_line() {
+  local i line
+  for ((i = 0; i < $3; i++)); do
     if [ -e "$1" ]; then
       while IFS= read -r line; do
-        [[ $line == *": first sample unix_s="* ]] || continue
-        t=${line##*unix_s=}
-        SIM_T0_US=$(( ${t%.*} * 1000000 + 10#${t#*.} ))
-        return 0
+        # shellcheck disable=SC2053  # $2 is a glob
+        [[ $line == $2 ]] && { AWAIT_LINE=$line; return 0; }
       done <"$1"
     fi
-    read -r -t 0.05 -u 4
+    _nap 0.05
   done
-  echo "sim_started: no 'first sample' line in $1 after 10 s" >&2
   return 1
 }
+# nap S: sleeps S s without a fork (a fork+exec costs 0.1-0.3 s in UML and
+# would smear injection times): a timed read on a fifo of this shell's own
+# that nobody writes; sleep(1) if the fifo cannot be made. The helpers here
+# call _nap, so a guest may redefine nap for its own waits.
+_nap() {
+  [ -n "${_NAP_FD:-}" ] || { mkfifo "/run/probe-nap.$$" 2>/dev/null && exec {_NAP_FD}<>"/run/probe-nap.$$"; } ||
+    _NAP_FD=none
+  if [ "$_NAP_FD" = none ]; then sleep "$1"; else read -r -t "$1" -u "$_NAP_FD"; fi
+}
+nap() { _nap "$1"; }

@@ -13,8 +13,6 @@ B=$(cd "$1" && pwd) O=$(cd "$2" && pwd) || exit 2
 D=$3 FAULTS=$4 SAMPLE_S=${5:-5}
 cd "$O" || exit 2
 rm -f candump-*.log run.log fw.err sim.err fw.rc sim.rc proc.tsv probe.txt vcan0_stats.txt
-mkfifo /run/soak-sleep && exec 8<>/run/soak-sleep || exit 2
-nap() { read -r -t "$1" -u 8; }   # sleep without a fork (a fork+exec costs 0.1-0.3 s in UML)
 cat >fw.toml <<TOML
 [can]
 interface = "vcan0"
