@@ -37,7 +37,6 @@ down: StatusCounter jumps) when the stall over the gap exceeds n * P -
 OTHER_ALLOW_S.
 """
 import bisect
-import os
 import re
 
 PERIOD_S = 0.04
@@ -87,13 +86,17 @@ def read_probe(path):
     except FileNotFoundError:
         return None
     try:
-        span = dict(l.split() for l in open(path + '.span') if l.strip())
-        p.span = (float(span['start']), float(span['stop']))
-        p.start_delay_s = float(span['start']) - float(span['launch']) if 'launch' in span else None
-    except (FileNotFoundError, KeyError, ValueError):
-        p.span_error = 'no span recorded' if not os.path.exists(path + '.span') else \
-            'the probe never started measuring (PROBE_START_S)' if 'nostart' in open(path + '.span').read() else \
-            'span file without start and stop'
+        span = {k: float(v) for k, v in (l.split() for l in open(path + '.span') if l.strip())}
+    except FileNotFoundError:
+        return p                                  # span_error: 'no span recorded'
+    except ValueError:
+        span = {}
+    if 'start' in span and 'stop' in span:
+        p.span = (span['start'], span['stop'])
+        p.start_delay_s = span['start'] - span['launch'] if 'launch' in span else None
+    else:
+        p.span_error = ('the probe never started measuring (PROBE_START_S)' if 'nostart' in span
+                        else 'span file without start and stop')
     return p
 
 
