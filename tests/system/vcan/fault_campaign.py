@@ -256,10 +256,15 @@ def check_row(r, camp, d, dbc, probe):
                                  '%.3f' % rec if rec is not None else 'never', what))
             if 'recover_from' in r:
                 # (the checks of the former vcan.e2e_updown) publishing resumed
+                # Judged over the periods the run had left after the action,
+                # which lands late on a busy host (its time is measured).
                 resumed = [k for k in ticks if t_from + 0.5 < k['t'] <= gyro[-1][0]]
-                row.check(len(resumed) >= 25 and all(k['sigma']['EstimateValid'] == 1 and k['status']['Mode'] == NAVIGATE
-                                                     for k in resumed),
-                          'publishing resumed after ip link %s: %d ticks, all valid NAVIGATE estimates' % (r['recover_from'], len(resumed)))
+                periods = int((gyro[-1][0] - t_from - 0.5) / camp['period_s'])
+                row.check(periods >= 12 and len(resumed) >= 0.8 * periods and
+                          all(k['sigma']['EstimateValid'] == 1 and k['status']['Mode'] == NAVIGATE for k in resumed),
+                          'publishing resumed after ip link %s: %d ticks in the %d periods from 0.5 s after it to the '
+                          'last sample (>= 80 %%, >= 12 periods), all valid NAVIGATE estimates' %
+                          (r['recover_from'], len(resumed), periods))
             end = i1 if i1 is not None else len(ticks)
             other = [k['status']['Mode'] for k in flight if not ticks[i0]['t'] <= k['t'] < ticks[end - 1]['t'] + 0.001]
             row.check(all(m == NAVIGATE for m in other), 'NAVIGATE on every other tick in flight')
