@@ -22,6 +22,9 @@ add_executable(bins_visibility_flags_test flag_source_test.cpp)
 target_link_libraries(bins_visibility_flags_test PRIVATE bins_visibility_config bins_test_main bins_tomlpp bins_warnings)
 # The replaced global operator new/delete pair (malloc/free) trips GCC 12.
 target_compile_options(bins_visibility_flags_test PRIVATE -Wno-mismatched-new-delete)
+if(CMAKE_CROSSCOMPILING)
+  target_compile_definitions(bins_visibility_flags_test PRIVATE BINS_TEST_SPAN_SCALE=${BINS_CROSS_SPAN_SCALE})
+endif()
 gtest_discover_tests(bins_visibility_flags_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # CLI-level checks run the host build's bins-visibility (the cross unit

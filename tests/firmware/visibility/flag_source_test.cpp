@@ -175,6 +175,12 @@ TEST(VisibilityConfig, TleFilesRelativeToTheConfigFile) {
   EXPECT_EQ(q.tle_files[0], "a.tle") << "config in the working directory: unchanged";
 }
 
+// Under qemu-user the reference scan (every satellite at a 1 s step) takes
+// most of a minute over 24 h: cross trees check BINS_TEST_SPAN_SCALE of it.
+#ifndef BINS_TEST_SPAN_SCALE
+#define BINS_TEST_SPAN_SCALE 1.0
+#endif
+
 TEST(VisibilityFlagSource, FlagsMatchAnIndependentScan) {
   auto f = std::make_unique<Fixture>();
   const auto p = params();
@@ -183,7 +189,8 @@ TEST(VisibilityFlagSource, FlagsMatchAnIndependentScan) {
   EXPECT_TRUE(rep.warnings.empty());
   EXPECT_EQ(f->src.pair_count(), 4u);
 
-  // Reference: scan over the same horizon, all satellites, both stations.
+  // Reference: scan over the same horizon (or its scaled start), all satellites, both stations.
+  const double span_s = 86400.0 * BINS_TEST_SPAN_SCALE;
   auto sched = std::make_unique<bv::Scheduler>();
   auto wl = std::make_unique<bv::WindowList>();
   const auto& con = f->src.constellation();
@@ -191,23 +198,34 @@ TEST(VisibilityFlagSource, FlagsMatchAnIndependentScan) {
   bv::make_station("EQ", 0.0, -40.0, 0.0, 5.0, st[0]);
   bv::make_station("NORTH", 78.2, 15.4, 100.0, 10.0, st[1]);
   ASSERT_EQ(sched->bind(&con, st, 2), bv::ScheduleStatus::kOk);
-  ASSERT_EQ(sched->scan(t0(), t0() + 86400.0, *wl), bv::ScheduleStatus::kOk);
+  ASSERT_EQ(sched->scan(t0(), t0() + span_s, *wl), bv::ScheduleStatus::kOk);
+  // Each flag's windows, selected once (the check below queries ~12,000 times).
+  struct FlagWindows {
+    std::uint32_t bit;
+    std::vector<bv::Window> windows;
+  };
+  std::vector<FlagWindows> by_flag;
+  for (const auto& fl : p.flags) {
+    by_flag.push_back({fl.bit, {}});
+    for (std::size_t i = 0; i < wl->size(); ++i) {
+      const bv::Window& w = (*wl)[i];
+      if (std::string(con.sat(w.sat).tle.name) == fl.satellite && std::string(st[w.station].name) == fl.station)
+        by_flag.back().windows.push_back(w);
+    }
+  }
   auto expected = [&](double t, bool& near_edge) {
     std::uint32_t m = 0;
     near_edge = false;
-    for (const auto& fl : p.flags) {
-      for (std::size_t i = 0; i < wl->size(); ++i) {
-        const bv::Window& w = (*wl)[i];
-        if (std::string(con.sat(w.sat).tle.name) != fl.satellite || std::string(st[w.station].name) != fl.station)
-          continue;
+    for (const auto& fw : by_flag) {
+      for (const bv::Window& w : fw.windows) {
         if (std::fabs(t - w.aos_s) < 0.02 || std::fabs(t - w.los_s) < 0.02) near_edge = true;
-        if (t >= w.aos_s && t < w.los_s) m |= 1u << fl.bit;
+        if (t >= w.aos_s && t < w.los_s) m |= 1u << fw.bit;
       }
     }
     return m;
   };
   int ones = 0, checked = 0;
-  for (double t = t0(); t < t0() + 86400.0; t += 7.3) {
+  for (double t = t0(); t < t0() + span_s; t += 7.3) {
     bool edge = false;
     const std::uint32_t e = expected(t, edge);
     if (edge) continue;
@@ -218,8 +236,8 @@ TEST(VisibilityFlagSource, FlagsMatchAnIndependentScan) {
     ones += got != 0;
     ++checked;
   }
-  EXPECT_GT(ones, 100);
-  EXPECT_GT(checked, 10000);
+  EXPECT_GT(ones, 100 * BINS_TEST_SPAN_SCALE);
+  EXPECT_GT(checked, 10000 * BINS_TEST_SPAN_SCALE);
   bool valid = true;
   EXPECT_EQ(f->src.flags(ns(t0() - 1.0), valid), 0u);
   EXPECT_FALSE(valid);
