@@ -54,10 +54,12 @@ target_link_libraries(bins_test_main PUBLIC GTest::gtest GTest::gmock bins_warni
 target_include_directories(bins_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The cross builds the host suite makes (tests/system/cross). Defined before
-# every directory that reads it (perf's footprint report, system/cross,
+# every directory that reads them (perf's footprint report, fuzz, system/cross,
 # system/hil): a cache variable set later is absent on a fresh configure.
 set(BINS_CROSS_TARGETS "aarch64-linux-gnu;arm-linux-gnueabihf" CACHE STRING
   "Cross builds the host suite configures, builds and tests (toolchain/<triple>.cmake)")
+set(BINS_CROSS_JOBS 2 CACHE STRING
+  "Parallel jobs of each build the host suite makes (cross, sanitized): the machine is shared")
 
 add_subdirectory(firmware)
 if(BINS_BUILD_LINUX_HAL)

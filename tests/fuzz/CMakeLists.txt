@@ -52,7 +52,7 @@ elseif(NOT CMAKE_CROSSCOMPILING AND NOT BINS_SANITIZE)
   add_test(NAME sanitize.build COMMAND sh -c
     "cmake -S '${PROJECT_SOURCE_DIR}' -B '${_dir}' -G Ninja -DCMAKE_C_COMPILER='${BINS_CLANG}' -DCMAKE_CXX_COMPILER='${BINS_CLANGXX}' -DCMAKE_BUILD_TYPE=Sanitize '-DCMAKE_CXX_FLAGS_SANITIZE=-O1' '-DCMAKE_C_FLAGS_SANITIZE=-O1' '-DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link -Wno-error=conversion -Wno-error=double-promotion' -DBINS_SANITIZE=ON -DBINS_FUZZ=ON -DBINS_BUILD_BENCHMARKS=OFF -DBINS_INSTALL_DEPLOY=OFF >'${_dir}.configure.log' 2>&1 || { cat '${_dir}.configure.log'; exit 1; }; cmake --build '${_dir}' -j ${BINS_CROSS_JOBS} --target bins_fuzzers ${_sanitized_targets}")
   set_tests_properties(sanitize.build PROPERTIES LABELS "cross-build;sanitize"
-    FIXTURES_SETUP bins_sanitize TIMEOUT 1800)
+    FIXTURES_SETUP bins_sanitize TIMEOUT 1800 PROCESSORS ${BINS_CROSS_JOBS} COST 80000)
   # The unit suite of the sanitized tree: every gtest binary but the vcan one
   # (SocketCAN needs UML: tests/system/vcan), the host's machine check and the
   # allocation-hook ones (ASan owns malloc; they run in the gcc trees). The

@@ -18,7 +18,7 @@ target_link_libraries(bins_socketcan_test PRIVATE bins_test_main bins_hal_linux_
 # One UML boot for the whole group.
 add_test(NAME vcan.socketcan_backend
   COMMAND env UML_TIMEOUT=120 bash ${BINS_UML_RUN} $<TARGET_FILE:bins_socketcan_test> --gtest_brief=1)
-set_tests_properties(vcan.socketcan_backend PROPERTIES LABELS "vcan" TIMEOUT 200 RUN_SERIAL TRUE)
+set_tests_properties(vcan.socketcan_backend PROPERTIES LABELS "vcan" TIMEOUT 200 RESOURCE_LOCK bins_uml)
 
 add_executable(bins_sd_notify_test sd_notify_test.cpp)
 target_link_libraries(bins_sd_notify_test PRIVATE bins_test_main bins_sd_notify bins_fw_options)

@@ -57,7 +57,6 @@ set_tests_properties(cross.systemd_unit_verify PROPERTIES LABELS "unit;cross" TI
 #    Benchmark for the target) absent; the visibility cases over 10 % of their
 #    spans under qemu-user (BINS_CROSS_SPAN_SCALE; the host runs 100 %).
 if(NOT CMAKE_CROSSCOMPILING)
-  set(BINS_CROSS_JOBS 2 CACHE STRING "Parallel jobs of each cross build (the machine is shared)")
   foreach(triple IN LISTS BINS_CROSS_TARGETS)
     set(_dir ${CMAKE_BINARY_DIR}/cross/${triple})
     if(triple STREQUAL "aarch64-linux-gnu")
@@ -69,11 +68,19 @@ if(NOT CMAKE_CROSSCOMPILING)
     endif()
     add_test(NAME cross.${triple}.build COMMAND sh -c
       "mkdir -p '${CMAKE_BINARY_DIR}/cross' && cmake -S '${PROJECT_SOURCE_DIR}' -B '${_dir}' ${_cfg} -DCMAKE_TOOLCHAIN_FILE='${PROJECT_SOURCE_DIR}/toolchain/${triple}.cmake' -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/usr >'${_dir}.configure.log' 2>&1 || { cat '${_dir}.configure.log'; exit 1; }; cmake --build '${_dir}' -j ${BINS_CROSS_JOBS} && ${_check}")
+    # PROCESSORS: the build's own jobs, so ctest runs one build at a time and
+    # one light test (a vcan session, a unit binary) beside it. COST: the
+    # flight computer's tree first (HIL, uml-qemu and its unit suite wait on it).
+    if(triple STREQUAL "aarch64-linux-gnu")
+      set(_cost 90000)
+    else()
+      set(_cost 70000)
+    endif()
     set_tests_properties(cross.${triple}.build PROPERTIES LABELS "cross-build"
-      FIXTURES_SETUP cross_${triple} TIMEOUT 1200)
+      FIXTURES_SETUP cross_${triple} TIMEOUT 1200 PROCESSORS ${BINS_CROSS_JOBS} COST ${_cost})
     add_test(NAME cross.${triple}.unit COMMAND ctest --test-dir ${_dir} -LE "hil|vcan|soak|cross-build"
       --output-on-failure --no-tests=error -j 2)
     set_tests_properties(cross.${triple}.unit PROPERTIES LABELS "cross-build"
-      FIXTURES_REQUIRED cross_${triple} TIMEOUT 900)
+      FIXTURES_REQUIRED cross_${triple} TIMEOUT 900 PROCESSORS 2)
   endforeach()
 endif()

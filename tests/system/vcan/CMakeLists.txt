@@ -14,7 +14,7 @@ foreach(scenario nominal faults flood)
   add_test(NAME vcan.e2e_${scenario}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e_vcan.sh ${scenario} $<TARGET_FILE_DIR:bins-fw>
             ${CMAKE_CURRENT_BINARY_DIR}/e2e ${PROJECT_SOURCE_DIR} $<TARGET_FILE:bins-replay>)
-  set_tests_properties(vcan.e2e_${scenario} PROPERTIES LABELS "vcan" TIMEOUT 240 RUN_SERIAL TRUE)
+  set_tests_properties(vcan.e2e_${scenario} PROPERTIES LABELS "vcan" TIMEOUT 240 RESOURCE_LOCK bins_uml)
 endforeach()
 
 # The aarch64 build (tests/system/cross builds it into cross/aarch64-linux-gnu) under
@@ -27,7 +27,7 @@ if(NOT CMAKE_CROSSCOMPILING AND BINS_QEMU_AARCH64 AND EXISTS ${PROJECT_SOURCE_DI
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e_vcan.sh qemu $<TARGET_FILE_DIR:bins-fw>
             ${CMAKE_CURRENT_BINARY_DIR}/e2e ${PROJECT_SOURCE_DIR} $<TARGET_FILE:bins-replay>
             ${CMAKE_BINARY_DIR}/cross/aarch64-linux-gnu/bin/bins-fw)
-  set_tests_properties(vcan.e2e_qemu_aarch64 PROPERTIES LABELS "uml-qemu" TIMEOUT 240 RUN_SERIAL TRUE
+  set_tests_properties(vcan.e2e_qemu_aarch64 PROPERTIES LABELS "uml-qemu" TIMEOUT 240 RESOURCE_LOCK bins_uml
     FIXTURES_REQUIRED cross_aarch64-linux-gnu)
 endif()
 
@@ -41,7 +41,7 @@ add_library(bins_fw_delay_shim MODULE fw_delay_shim.c)
 target_link_libraries(bins_fw_delay_shim PRIVATE ${CMAKE_DL_LIBS})
 add_test(NAME vcan.latency_vs_cyclictest COMMAND sh -c
   "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/latency' && UML_TIMEOUT=200 bash '${BINS_UML_RUN}' bash '${CMAKE_CURRENT_SOURCE_DIR}/latency_guest.sh' '$<TARGET_FILE_DIR:bins-fw>' '${CMAKE_CURRENT_BINARY_DIR}/latency' 1500 '$<TARGET_FILE:bins_fw_delay_shim>' 300 </dev/null && /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/latency_report.py' '${CMAKE_CURRENT_BINARY_DIR}/latency' --md '${CMAKE_CURRENT_BINARY_DIR}/latency/report.md' --control '${CMAKE_CURRENT_BINARY_DIR}/latency/control' --control-ticks 300 --dbc '${PROJECT_SOURCE_DIR}/firmware/protocol/bins.dbc'")
-set_tests_properties(vcan.latency_vs_cyclictest PROPERTIES LABELS "vcan" TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(vcan.latency_vs_cyclictest PROPERTIES LABELS "vcan" TIMEOUT 300 RESOURCE_LOCK bins_uml)
 
 # The slip/overrun judge (platform_stalls.py) on synthetic runs: a platform
 # stall of any size explains the slip it causes, a delay of the firmware's own
@@ -55,7 +55,7 @@ set_tests_properties(platform_stalls.judge PROPERTIES LABELS unit)
 add_test(NAME vcan.fault_campaign
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_campaign.sh $<TARGET_FILE_DIR:bins-fw>
           ${CMAKE_CURRENT_BINARY_DIR}/fault_campaign ${PROJECT_SOURCE_DIR})
-set_tests_properties(vcan.fault_campaign PROPERTIES LABELS "vcan" TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(vcan.fault_campaign PROPERTIES LABELS "vcan" TIMEOUT 300 RESOURCE_LOCK bins_uml)
 
 # Soak (label soak, not vcan): bins-fw + bins-gyro-sim on vcan0 for
 # BINS_SOAK_S seconds (CI: 600) with faults sprinkled in, the stall probe beside it,
@@ -84,7 +84,7 @@ set_tests_properties(soak.vcan PROPERTIES LABELS "soak" TIMEOUT ${_soak_timeout}
 add_test(NAME vcan.visibility_tle_update
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tle_update_vcan.sh $<TARGET_FILE_DIR:bins-fw>
           $<TARGET_FILE:bins-visibility> ${CMAKE_CURRENT_BINARY_DIR}/tle_update ${PROJECT_SOURCE_DIR})
-set_tests_properties(vcan.visibility_tle_update PROPERTIES LABELS "vcan" TIMEOUT 150 RUN_SERIAL TRUE)
+set_tests_properties(vcan.visibility_tle_update PROPERTIES LABELS "vcan" TIMEOUT 150 RESOURCE_LOCK bins_uml)
 
 # Ecosystem clients: the protocol as a third party reads it (dbc_spec.py:
 # bins.dbc through Debian's python3-canmatrix, signals by name).
@@ -101,7 +101,7 @@ add_test(NAME vcan.dbc_codec
           --dump $<TARGET_FILE:bins-codec-dump> --require GyroSample,BinsRate,BinsSigma,BinsStatus,BinsCounters,BinsCommand
           --require-verdicts ok,bad_crc,bad_length
           ${CMAKE_CURRENT_BINARY_DIR}/e2e/nominal/run.log ${CMAKE_CURRENT_BINARY_DIR}/e2e/faults/run.log)
-set_tests_properties(vcan.dbc_codec PROPERTIES LABELS "vcan" TIMEOUT 120 RUN_SERIAL TRUE
+set_tests_properties(vcan.dbc_codec PROPERTIES LABELS "vcan" TIMEOUT 120
   FIXTURES_REQUIRED "e2e_nominal_log;e2e_faults_log")
 
 # vcan.dbc_client: a python-can client written against bins.dbc alone is
@@ -111,4 +111,15 @@ set_tests_properties(vcan.dbc_codec PROPERTIES LABELS "vcan" TIMEOUT 120 RUN_SER
 # (~45 s: UML boot, python-can + canmatrix import in the guest, 22 s run.)
 add_test(NAME vcan.dbc_client COMMAND sh -c
   "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/dbc_client' && UML_TIMEOUT=150 bash '${BINS_UML_RUN}' bash '${CMAKE_CURRENT_SOURCE_DIR}/dbc_client_guest.sh' '$<TARGET_FILE_DIR:bins-fw>' '${PROJECT_SOURCE_DIR}' '${CMAKE_CURRENT_BINARY_DIR}/dbc_client' </dev/null && /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/dbc_client.py' check '${CMAKE_CURRENT_BINARY_DIR}/dbc_client' --dbc '${PROJECT_SOURCE_DIR}/firmware/protocol/bins.dbc'")
-set_tests_properties(vcan.dbc_client PROPERTIES LABELS "vcan" TIMEOUT 240 RUN_SERIAL TRUE)
+set_tests_properties(vcan.dbc_client PROPERTIES LABELS "vcan" TIMEOUT 240 RESOURCE_LOCK bins_uml)
+
+# One UML session at a time (RESOURCE_LOCK bins_uml, the soak apart), started
+# early (COST) so the sessions run beside the builds of the suite: they spend
+# most of their time waiting on the 25 Hz loop, and their judges take the
+# platform's stalls from the probe beside bins-fw, not from a quiet host.
+set(_uml_tests vcan.e2e_nominal vcan.e2e_faults vcan.e2e_flood vcan.latency_vs_cyclictest
+  vcan.fault_campaign vcan.visibility_tle_update vcan.dbc_client)
+if(TEST vcan.e2e_qemu_aarch64)
+  list(APPEND _uml_tests vcan.e2e_qemu_aarch64)
+endif()
+set_tests_properties(${_uml_tests} PROPERTIES COST 50000)
