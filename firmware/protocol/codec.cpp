@@ -150,7 +150,7 @@ constexpr std::array<std::uint8_t, 256> kCrcTable = make_crc_table();
 // per-message encoders/decoders are instantiated per signal: shifts, masks,
 // raw limits and the NaN marker fold to constants, a frame is one 64-bit word
 // (byte i = bits 8i..8i+7, the protocol's Intel order) stored or loaded once,
-// and the CRC runs over that word with a fixed trip count. Results are those
+// and the CRC is the per-position lookup above over its bytes. Results are those
 // of the generic get_raw/put_raw/phys_to_raw/raw_to_phys (tests/firmware/protocol
 // checks the two against each other).
 template <Message M>
@@ -166,18 +166,43 @@ constexpr const SignalDef& sdef() {
   return s;
 }
 
-// CRC over data_id then bytes 0..N-1 of the frame word (unrolled: a fold
-// over the byte indices, as -O2 keeps short loops rolled).
-template <std::size_t... I>
-[[gnu::always_inline]] inline std::uint8_t crc8_word_bytes(std::uint8_t data_id, std::uint64_t w,
-                                                           std::index_sequence<I...>) {
-  std::uint8_t crc = kCrcTable[static_cast<std::uint8_t>(0xFFu ^ data_id)];
-  ((crc = kCrcTable[static_cast<std::uint8_t>(crc ^ static_cast<std::uint8_t>(w >> (8 * I)))]), ...);
-  return static_cast<std::uint8_t>(crc ^ 0xFFu);
+// The fixed-layout frames' CRC without the byte chain. The table step is
+// linear over GF(2) (kCrcTable[a ^ b] == kCrcTable[a] ^ kCrcTable[b]), so the
+// CRC of data_id then bytes b_0..b_{N-1} is
+//   T^N(T(0xFF ^ data_id)) ^ T^N(b_0) ^ T^(N-1)(b_1) ^ ... ^ T(b_{N-1}) ^ 0xFF
+// (T^k: the table applied k times): a per-message constant and one lookup
+// in a per-position table per byte, each a load and an xor, none waiting for
+// the previous one (the chain needs a shift, an xor and a load per byte).
+// kCrcPos[k] = T^k, k = 1..7 (row 0 unused). Equal to crc8() by construction;
+// tests/firmware/protocol checks the frames against crc8() and the DBC's bitwise CRC.
+constexpr std::array<std::array<std::uint8_t, 256>, kMaxDlc> make_crc_pos() {
+  std::array<std::array<std::uint8_t, 256>, kMaxDlc> t{};
+  for (unsigned x = 0; x < 256; ++x) t[0][x] = static_cast<std::uint8_t>(x);
+  for (std::size_t k = 1; k < kMaxDlc; ++k) {
+    for (unsigned x = 0; x < 256; ++x) t[k][x] = kCrcTable[t[k - 1][x]];
+  }
+  return t;
 }
+constexpr std::array<std::array<std::uint8_t, 256>, kMaxDlc> kCrcPos = make_crc_pos();
+static_assert(kCrcPos[2][0x5A] == kCrcTable[kCrcTable[0x5A]]);
+
 template <std::size_t N>
-[[gnu::always_inline]] inline std::uint8_t crc8_word(std::uint8_t data_id, std::uint64_t w) {
-  return crc8_word_bytes(data_id, w, std::make_index_sequence<N>{});
+constexpr std::uint8_t crc_seed(std::uint8_t data_id) {
+  return static_cast<std::uint8_t>(kCrcPos[N][kCrcTable[static_cast<std::uint8_t>(0xFFu ^ data_id)]] ^ 0xFFu);
+}
+
+// CRC over data_id then bytes[0..N-1] (bytes in memory: each a load, a
+// lookup and an xor; unrolled, as -O2 keeps short loops rolled).
+template <std::uint8_t Id, std::size_t... I>
+[[gnu::always_inline]] inline std::uint8_t crc8_fixed_bytes(const std::uint8_t* bytes, std::index_sequence<I...>) {
+  constexpr std::size_t N = sizeof...(I);
+  static_assert(N >= 1 && N < kMaxDlc);
+  constexpr std::uint8_t seed = crc_seed<N>(Id);
+  return static_cast<std::uint8_t>(seed ^ (kCrcPos[N - I][bytes[I]] ^ ...));
+}
+template <std::uint8_t Id, std::size_t N>
+[[gnu::always_inline]] inline std::uint8_t crc8_fixed(const std::uint8_t* bytes) {
+  return crc8_fixed_bytes<Id>(bytes, std::make_index_sequence<N>{});
 }
 
 // The first n bytes of a frame <-> the word (byte i = bits 8i..8i+7): a plain
@@ -233,11 +258,15 @@ template <Message M>
 std::size_t store(std::uint64_t w, std::uint8_t* buf, std::size_t cap) {
   constexpr const MessageDef& d = mdef<M>();
   if (buf == nullptr || cap < d.dlc) return 0;
-  if constexpr (d.data_id != 0) {
-    const std::uint64_t crc_mask = 0xFFull << (8 * (d.dlc - 1u));
-    w = (w & ~crc_mask) | (static_cast<std::uint64_t>(crc8_word<d.dlc - 1u>(d.data_id, w)) << (8 * (d.dlc - 1u)));
-  }
   word_to_bytes(w, buf, d.dlc);
+  if constexpr (d.data_id != 0) {
+    // The CRC reads the stored bytes back through a pointer the compiler
+    // cannot see through: it would take them from w by a shift each instead
+    // (callgrind: 3.3 instructions a byte instead of 2). Same bytes.
+    const std::uint8_t* bytes = buf;
+    asm("" : "+r"(bytes));
+    buf[d.dlc - 1u] = crc8_fixed<d.data_id, d.dlc - 1u>(bytes);
+  }
   return d.dlc;
 }
 
@@ -248,7 +277,7 @@ DecodeStatus load(const std::uint8_t* buf, std::size_t len, std::uint64_t& w) {
   if (buf == nullptr || len != d.dlc) return DecodeStatus::kBadLength;
   w = bytes_to_word(buf, d.dlc);
   if constexpr (d.data_id != 0) {
-    if (buf[d.dlc - 1] != crc8_word<d.dlc - 1u>(d.data_id, w)) return DecodeStatus::kBadCrc;
+    if (buf[d.dlc - 1] != crc8_fixed<d.data_id, d.dlc - 1u>(buf)) return DecodeStatus::kBadCrc;
   }
   return DecodeStatus::kOk;
 }
