@@ -245,11 +245,25 @@ std::uint64_t get_int(std::uint64_t w) {
   return (w >> s.start_bit) & mask(s.length);
 }
 
+// raw_to_phys_in with the layout known: the sign extended by two shifts, and
+// no "+ offset" for offset 0 and factor > 0 (then raw * factor is never -0.0,
+// and x + 0.0 == x for every other x). Same values.
 template <Message M, std::size_t I>
 double get_phys(std::uint64_t w) {
   constexpr const SignalDef& s = sdef<M, I>();
   const std::uint64_t raw = get_int<M, I>(w);
-  return raw == nan_raw(s) ? std::nan("") : raw_to_phys_in(s, raw);
+  if (raw == nan_raw(s)) return std::nan("");
+  std::int64_t v = static_cast<std::int64_t>(raw);
+  if constexpr (s.is_signed && s.length < 64) {
+    constexpr unsigned kUp = 64u - s.length;
+    v = static_cast<std::int64_t>(raw << kUp) >> kUp;  // arithmetic shift (C++20)
+  }
+  const double p = static_cast<double>(v) * s.factor;
+  if constexpr (s.offset == 0.0 && s.factor > 0.0) {
+    return p;
+  } else {
+    return p + s.offset;
+  }
 }
 
 // Writes the frame's DLC bytes of w (the CRC byte, if any, computed over the
