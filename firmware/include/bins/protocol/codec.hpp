@@ -1,6 +1,6 @@
 #pragma once
 // Encoder/decoder of every BINS CAN frame. firmware/protocol/bins.dbc is the
-// single source of truth; the signal tables below mirror it and
+// single source of truth; the signal tables (codec_fixed.hpp) mirror it and
 // tests/firmware/protocol checks them (and the behaviour of every encode/decode) against
 // the DBC file field by field.
 //
@@ -74,8 +74,8 @@ struct GyroPayload {
   std::uint8_t seq = 0;
 };
 // Returns the DLC written (8), 0 if cap is too small.
-std::size_t encode_gyro(const GyroPayload& in, std::uint8_t* buf, std::size_t cap);
-DecodeStatus decode_gyro(const std::uint8_t* buf, std::size_t len, GyroPayload& out);
+inline std::size_t encode_gyro(const GyroPayload& in, std::uint8_t* buf, std::size_t cap);
+inline DecodeStatus decode_gyro(const std::uint8_t* buf, std::size_t len, GyroPayload& out);
 
 // --- Rate estimate (two frames per tick: BinsRate then BinsSigma) ------------------------
 struct EstimatePayload {
@@ -84,11 +84,11 @@ struct EstimatePayload {
   std::uint8_t counter = 0;           // tick mod 16
   bool valid = false;                 // a sample was folded in this tick
 };
-std::size_t encode_rate(const EstimatePayload& in, std::uint8_t* buf, std::size_t cap);
-std::size_t encode_sigma(const EstimatePayload& in, std::uint8_t* buf, std::size_t cap);
+inline std::size_t encode_rate(const EstimatePayload& in, std::uint8_t* buf, std::size_t cap);
+inline std::size_t encode_sigma(const EstimatePayload& in, std::uint8_t* buf, std::size_t cap);
 // decode_rate fills rate_dps and counter; decode_sigma fills sigma_dps, counter, valid.
-DecodeStatus decode_rate(const std::uint8_t* buf, std::size_t len, EstimatePayload& out);
-DecodeStatus decode_sigma(const std::uint8_t* buf, std::size_t len, EstimatePayload& out);
+inline DecodeStatus decode_rate(const std::uint8_t* buf, std::size_t len, EstimatePayload& out);
+inline DecodeStatus decode_sigma(const std::uint8_t* buf, std::size_t len, EstimatePayload& out);
 
 // --- Status and counters (once per tick) -----------------------------------------------
 struct StatusPayload {
@@ -97,14 +97,14 @@ struct StatusPayload {
   std::uint32_t health = 0;      // bins::HealthBit bits 0..17 (higher bits dropped)
   std::uint32_t visibility = 0;  // 32 visibility flags
 };
-std::size_t encode_status(const StatusPayload& in, std::uint8_t* buf, std::size_t cap);
-DecodeStatus decode_status(const std::uint8_t* buf, std::size_t len, StatusPayload& out);
+inline std::size_t encode_status(const StatusPayload& in, std::uint8_t* buf, std::size_t cap);
+inline DecodeStatus decode_status(const std::uint8_t* buf, std::size_t len, StatusPayload& out);
 
 struct CountersPayload {  // saturating copies of the loop counters
   std::uint32_t slips = 0, overruns = 0, rejected_samples = 0, dropped_frames = 0;
 };
-std::size_t encode_counters(const CountersPayload& in, std::uint8_t* buf, std::size_t cap);
-DecodeStatus decode_counters(const std::uint8_t* buf, std::size_t len, CountersPayload& out);
+inline std::size_t encode_counters(const CountersPayload& in, std::uint8_t* buf, std::size_t cap);
+inline DecodeStatus decode_counters(const std::uint8_t* buf, std::size_t len, CountersPayload& out);
 
 // --- Replay records (firmware -> bus; firmware/protocol/README.md) -------------------------
 // BinsTick, once per tick after BinsCounters: the tick's timing as a replay of
@@ -120,8 +120,8 @@ struct TickPayload {
   bool tx_failed = false;          // the previous tick's publish was refused
   bool input_error = false;        // this tick's drain ended on an input error
 };
-std::size_t encode_tick(const TickPayload& in, std::uint8_t* buf, std::size_t cap);
-DecodeStatus decode_tick(const std::uint8_t* buf, std::size_t len, TickPayload& out);
+inline std::size_t encode_tick(const TickPayload& in, std::uint8_t* buf, std::size_t cap);
+inline DecodeStatus decode_tick(const std::uint8_t* buf, std::size_t len, TickPayload& out);
 
 // BinsStart, before the first tick's estimate and after every step of the
 // receive time base: the executive's time origin on the logger's time base.
@@ -130,13 +130,17 @@ struct StartPayload {
   std::uint8_t time_base = 0;  // receive time-base generation (3 bits)
   bool exact = false;          // kernel stamps and a whole-us origin: the log replays exactly
 };
-std::size_t encode_start(const StartPayload& in, std::uint8_t* buf, std::size_t cap);
-DecodeStatus decode_start(const std::uint8_t* buf, std::size_t len, StartPayload& out);
+inline std::size_t encode_start(const StartPayload& in, std::uint8_t* buf, std::size_t cap);
+inline DecodeStatus decode_start(const std::uint8_t* buf, std::size_t len, StartPayload& out);
 
 // --- Command (bus -> firmware) ------------------------------------------------------------
 inline constexpr std::uint8_t kCommandKey = 0xB1;
-std::size_t encode_command(hal::Command cmd, std::uint8_t* buf, std::size_t cap);
+inline std::size_t encode_command(hal::Command cmd, std::uint8_t* buf, std::size_t cap);
 // kOk only for a known code with the right DLC, key, inverted code and CRC.
-DecodeStatus decode_command(const std::uint8_t* buf, std::size_t len, hal::Command& out);
+inline DecodeStatus decode_command(const std::uint8_t* buf, std::size_t len, hal::Command& out);
 
 }  // namespace bins::protocol
+
+// The per-message functions above, inline (the bus adapters encode and decode
+// with no call and no payload copy).
+#include "bins/protocol/codec_fixed.hpp"  // IWYU pragma: export
