@@ -11,14 +11,17 @@ hal::Status CanEstimateOutput::send(hal::CanFrame& f, std::uint32_t id, std::siz
   f.id = id;
   f.dlc = static_cast<std::uint8_t>(dlc);
   const hal::Status st = bus_.send(f);
+  if (st != hal::Status::kOk) count_refusal(st);  // one test on the path every frame takes
+  return st;
+}
+
+void CanEstimateOutput::count_refusal(hal::Status st) {
   switch (st) {
-    case hal::Status::kOk: break;
     case hal::Status::kTxFull: ++counters_.tx_full; break;
     case hal::Status::kDown:
     case hal::Status::kNoDevice: ++counters_.tx_down; break;
     default: ++counters_.tx_errors; break;
   }
-  return st;
 }
 
 hal::Status CanEstimateOutput::send_start(hal::CanFrame& f, hal::MonoNs start_ns) {

@@ -29,6 +29,7 @@ class CanEstimateOutput final : public hal::EstimateOutput {
  private:
   // Sends f with the given id and DLC; counts a refusal.
   hal::Status send(hal::CanFrame& f, std::uint32_t id, std::size_t dlc);
+  void count_refusal(hal::Status st);  // st != kOk: tx_full, tx_down or tx_errors
   hal::Status send_start(hal::CanFrame& f, hal::MonoNs start_ns);
 
   hal::CanIface& bus_;
