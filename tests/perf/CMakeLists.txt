@@ -10,11 +10,11 @@ endif()
 # --- Cost of a tick --------------------------------------------------
 # The same in-memory CAN tick (tick_rig.hpp) counted by callgrind
 # (deterministic) and timed by Google Benchmark. The design goal is 3000
-# instructions for the flight filter's tick; the IMM flight filter does not
-# meet it (measured 3130: 1491 filter step, 1639 the rest; GCC 12; Clang 14
-# counted about 3 % more when last measured) and the report says so. CI fails
-# above the regression ceiling of 3290 (5 % over the GCC tick: room for a
-# compiler update, not for a regression).
+# instructions for the flight filter's tick, and it is the regression
+# ceiling: the tick meets it (measured 2969: 1491 filter step, 1478 the rest;
+# GCC 12, host preset), so CI fails on any tick over the goal (1 % of room for
+# a compiler update's reshuffling; Clang 14 counted about 3 % more when last
+# measured, before these figures: a Clang host tree would likely fail it).
 add_executable(bins_tick_cost_driver tick_cost_driver.cpp)
 target_link_libraries(bins_tick_cost_driver PRIVATE bins_executive bins_filter_bank bins_protocol
   bins_sim_can bins_sim_hal bins_sim_rig bins_visibility bins_fw_options)
@@ -24,7 +24,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   find_program(BINS_VALGRIND valgrind REQUIRED)
   # The table also goes to tick_cost/report.md (toolchain/make-results.py reads it).
   add_test(NAME perf.tick_cost_callgrind
-    COMMAND bash -c "set -o pipefail; mkdir -p \"$1\" && /usr/bin/python3 \"$0\" --driver \"$2\" --valgrind \"$3\" --out \"$1\" --budget-flight 3000 --ceiling-flight 3290 | tee \"$1/report.md\""
+    COMMAND bash -c "set -o pipefail; mkdir -p \"$1\" && /usr/bin/python3 \"$0\" --driver \"$2\" --valgrind \"$3\" --out \"$1\" --budget-flight 3000 --ceiling-flight 3000 | tee \"$1/report.md\""
             ${CMAKE_CURRENT_SOURCE_DIR}/tick_cost.py ${CMAKE_CURRENT_BINARY_DIR}/tick_cost
             $<TARGET_FILE:bins_tick_cost_driver> ${BINS_VALGRIND})
   set_tests_properties(perf.tick_cost_callgrind PROPERTIES LABELS "perf" TIMEOUT 300)

@@ -8,13 +8,10 @@ start-up and warm-up. Prints a Markdown table with the design goal's verdict
 (3,000 instructions for the flight filter's tick) and exits 1 if the flight
 tick is over its regression ceiling (--ceiling-flight: the count is
 deterministic for a given build, so the ceiling is the CI check itself) or a
-driver run was not nominal. The goal and the ceiling differ because the IMM
-flight filter (three models per axis: what keeps its sigma honest on
-realistic motion) costs about 1,490 instructions of the tick; the table says
-"NOT MET" with the excess while that is so, it does not hide it. The ceiling
-sits about 5 % above the measured tick (GCC 12, host preset; Clang 14 counts
-about 3 % more): the count is exact for one compiler and build, the margin
-covers a compiler update's reshuffling, not a real regression.
+driver run was not nominal. The ceiling is the goal itself (CMakeLists.txt):
+the flight tick meets it, about 1 % under (GCC 12, host preset; Clang 14
+counted about 3 % more when last measured), and the table says "NOT MET" with the excess if a
+change takes it over.
 
 What the count contains (everything the firmware executes inside
 Executive::tick(), the same driver bins-fw runs): the sleep to the deadline;
@@ -107,7 +104,7 @@ def main():
     ap.add_argument("--n2", type=int, default=1200)
     ap.add_argument("--budget-flight", type=float, default=3000.0,
                     help="the design goal for the flight filter's tick (reported: met / NOT MET)")
-    ap.add_argument("--ceiling-flight", type=float, default=3290.0,
+    ap.add_argument("--ceiling-flight", type=float, default=3000.0,
                     help="regression ceiling for the flight filter's tick; the run fails above it")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
