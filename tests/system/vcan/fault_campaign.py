@@ -258,13 +258,22 @@ def check_row(r, camp, d, dbc, probe):
                 # (the checks of the former vcan.e2e_updown) publishing resumed
                 # Judged over the periods the run had left after the action,
                 # which lands late on a busy host (its time is measured).
+                # A tick with no sample on the bus since the one before it has
+                # nothing to estimate from (the sensor, in the same guest, was
+                # held up): it may publish no valid estimate, every other must.
                 resumed = [k for k in ticks if t_from + 0.5 < k['t'] <= gyro[-1][0]]
                 periods = int((gyro[-1][0] - t_from - 0.5) / camp['period_s'])
+                starved = [k for i, k in enumerate(ticks) if k in resumed and i > 0 and
+                           not any(ticks[i - 1]['t'] < t <= k['t'] for t, _ in gyro)]
+                invalid = [k for k in resumed if k['sigma']['EstimateValid'] != 1]
                 row.check(periods >= 12 and len(resumed) >= 0.8 * periods and
-                          all(k['sigma']['EstimateValid'] == 1 and k['status']['Mode'] == NAVIGATE for k in resumed),
+                          all(k['status']['Mode'] == NAVIGATE for k in resumed) and
+                          all(k in starved for k in invalid),
                           'publishing resumed after ip link %s: %d ticks in the %d periods from 0.5 s after it to the '
-                          'last sample (>= 80 %%, >= 12 periods), all valid NAVIGATE estimates' %
-                          (r['recover_from'], len(resumed), periods))
+                          'last sample (>= 80 %%, >= 12 periods), all NAVIGATE, all valid estimates but %d tick(s) '
+                          'without a new sample (%d unexplained)' %
+                          (r['recover_from'], len(resumed), periods, len(invalid),
+                           len([k for k in invalid if k not in starved])))
             end = i1 if i1 is not None else len(ticks)
             other = [k['status']['Mode'] for k in flight if not ticks[i0]['t'] <= k['t'] < ticks[end - 1]['t'] + 0.001]
             row.check(all(m == NAVIGATE for m in other), 'NAVIGATE on every other tick in flight')
