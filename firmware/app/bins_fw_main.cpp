@@ -13,6 +13,7 @@
 #include <string>
 
 #include "bins/config/config_loader.hpp"
+#include "file_restart_store.hpp"
 #include "fw_app.hpp"
 #include "posix_clock.hpp"
 #include "sd_notify.hpp"
@@ -87,6 +88,13 @@ hal_linux::SocketCanConfig socket_config(const Params& p) {
 
 int main(int argc, char** argv) {
   CLI::App cli{"bins-fw: BINS angular-rate firmware (25 Hz loop, SocketCAN in/out)"};
+  cli.footer(
+      "Restart: at lift-off the firmware writes a checked restart record to runtime.restart_record_path\n"
+      "(default /run/bins-fw/restart.rec; \"\" disables it). Started again in the same boot (watchdog restart,\n"
+      "crash), it resumes in flight from a valid record (health bit 'restarted'); with no valid record and\n"
+      "the lift-off discrete already asserted it flies with the lift-off time unknown ('restarted' +\n"
+      "'not_aligned', programme not followed, sigma from the nominal bias). A clean stop removes the record.\n"
+      "Details: firmware/executive/README.md, \"Restart\".");
   std::string config_path, iface;
   app::RunOptions opt;
   cli.add_option("--config", config_path, "firmware TOML config")->required()->check(CLI::ExistingFile);
@@ -129,6 +137,8 @@ int main(int argc, char** argv) {
     return 1;
   }
 #endif
+  hal_linux::FileRestartStore restart(params.runtime.restart_record_path.data());
+  if (params.runtime.restart_record_path[0] != '\0') b.restart = &restart;
   SystemdHooks hooks;
   opt.hooks = &hooks;
   opt.stop = &g_stop;

@@ -28,6 +28,16 @@ class StderrWarnings final : public WarningSink {
 
 using ull = unsigned long long;
 
+const char* entry_name(FlightEntry e) {
+  switch (e) {
+    case FlightEntry::kNone: return "none";
+    case FlightEntry::kLiftoff: return "liftoff";
+    case FlightEntry::kResumed: return "resumed";
+    case FlightEntry::kLiftoffUnknown: return "liftoff-unknown";
+  }
+  return "?";
+}
+
 void print_counters(const char* tag, const Executive& ex, const protocol::CanGyroInput& gyro,
                     const protocol::CanEstimateOutput& out, const hal::CanCounters& can) {
   const ExecutiveCounters& c = ex.counters();
@@ -37,7 +47,8 @@ void print_counters(const char* tag, const Executive& ex, const protocol::CanGyr
                "(invalid=%llu gate=%llu sequence=%llu) gaps=%llu slips=%llu overruns=%llu "
                "bad_crc=%llu bad_dlc=%llu unknown_id=%llu bus_errors=%llu rx_dropped=%llu "
                "commands=%llu commands_rejected=%llu published=%llu tx_full=%llu tx_down=%llu "
-               "down_events=%llu reopens=%llu max_cycle_ms=%.3f max_lateness_ms=%.3f visibility=0x%08x\n",
+               "down_events=%llu reopens=%llu max_cycle_ms=%.3f max_lateness_ms=%.3f visibility=0x%08x "
+               "flight_entry=%s restart_records_rejected=%llu restart_writes=%llu restart_write_errors=%llu\n",
                tag, (ull)c.ticks, to_string(ex.mode()), (ull)c.samples_received, (ull)c.samples_accepted,
                (ull)c.rejected_total(), (ull)c.rejected_invalid, (ull)c.rejected_gate, (ull)c.rejected_sequence,
                (ull)c.sequence_gaps, (ull)c.slips, (ull)c.overruns, (ull)g.bad_crc, (ull)g.bad_length,
@@ -45,7 +56,8 @@ void print_counters(const char* tag, const Executive& ex, const protocol::CanGyr
                (ull)gyro.command_counters().rejected, (ull)out.counters().published, (ull)out.counters().tx_full,
                (ull)out.counters().tx_down, (ull)can.down_events, (ull)can.reopens,
                static_cast<double>(c.max_cycle_ns) / 1e6, static_cast<double>(c.max_lateness_ns) / 1e6,
-               static_cast<unsigned>(ex.last_published().visibility));
+               static_cast<unsigned>(ex.last_published().visibility), entry_name(ex.flight_entry()),
+               (ull)c.restart_records_rejected, (ull)c.restart_writes, (ull)c.restart_write_errors);
 }
 
 // The loop's own timing, for comparison with the platform's (cyclictest):
@@ -127,6 +139,7 @@ int run_firmware(const Params& params, const Backends& b, const RunOptions& opt)
   w.discretes = b.discretes;
   w.flags = flags.get();
   w.warnings = &warnings;
+  w.restart = b.restart;
   Executive ex(params.executive, w);
   // Origin on a whole microsecond of the bus logger's time base: BinsStart
   // then carries it exactly, and a candump -l log replays bit for bit.
@@ -156,6 +169,10 @@ int run_firmware(const Params& params, const Backends& b, const RunOptions& opt)
     }
   }
   if (opt.hooks != nullptr) opt.hooks->stopping();
+  // A clean end closes the flight: the next start must not resume it.
+  if (b.restart != nullptr && b.restart->clear() != hal::Status::kOk) {
+    std::fprintf(stderr, "bins-fw: warning: restart record not removed (%s)\n", std::strerror(b.restart->counters().last_errno));
+  }
   print_counters("final", ex, gyro, out, b.can->counters());
   timing.print();
   return 0;

@@ -21,6 +21,7 @@
 #include "bins/hal/can_iface.hpp"
 #include "bins/hal/clock.hpp"
 #include "bins/hal/discrete_io.hpp"
+#include "bins/hal/restart_store.hpp"
 
 namespace bins::app {
 
@@ -29,6 +30,7 @@ struct Backends {
   hal::Clock* clock = nullptr;           // required: monotonic deadlines, UTC for the flags
   hal::CanIface* can = nullptr;          // required: the flight bus (gyro in, estimates out)
   hal::DiscreteIo* discretes = nullptr;  // optional: lift-off in, flags/heartbeat out
+  hal::RestartStore* restart = nullptr;  // optional: restart record (resume in flight); cleared on a clean end
 };
 
 // Called from the loop (systemd notification in bins-fw). Must not block.

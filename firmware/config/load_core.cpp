@@ -86,6 +86,7 @@ void load_executive_section(TableReader& root, Params& p) {
   t.number("phase_margin_s", e.phase_margin_s, -0.01, 0.02);
   t.number("sample_wait_s", e.sample_wait_s, 0.0, 0.03);
   t.number("phase_gain", e.phase_gain, 0.01, 1.0);
+  t.number("restart_max_age_s", e.restart_max_age_s, 1.0, 86400.0);
   if (!t.failed() && !(e.sample_wait_s < e.period_s)) t.fail("sample_wait_s", "must be shorter than period_s");
   t.finish();
 }

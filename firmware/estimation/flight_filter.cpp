@@ -296,6 +296,7 @@ FilterConfigStatus FlightFilter::configure(const FlightFilterParams& p, const Fl
 }
 
 void FlightFilter::reset() {
+  set_consts();  // a resume with lift-off unknown changes the bias model's constants
   for (int h = 0; h < 2; ++h) {
     FlightModels& m = m_[h];
     m = FlightModels{};
@@ -329,6 +330,62 @@ void FlightFilter::on_liftoff(double /*t_s*/) {
   // seen here and in the next sample is applied once.
 }
 
+bool FlightFilter::liftoff_alignment(AlignmentState& out) const {
+  if (!in_flight_) return false;
+  out = liftoff_align_;
+  return true;
+}
+
+// Every model of every axis from `a` (the bias-drift covariance x
+// bias_decay: the wander's decay since lift-off),
+// the rate unknown, the quiet model certain: the lift-off block of
+// apply_event for a state that was not the pad's a moment ago.
+void FlightFilter::resume_models(const AlignmentState& a, double bias_decay) {
+  const double top = params_.max_variance_dps2;
+  for (int h = 0; h < 2; ++h) {
+    FlightModels& m = m_[h];
+    for (int j = 0; j < M; ++j) {
+      m.xb[j] = lanes(a.bias_dps, h);
+      m.xd[j] = lanes(a.drift, h);
+      m.pbb[j] = lanes(a.bias_var_dps2, h);
+      m.pdd[j] = lanes(a.drift_var, h);
+      m.pbd[j] = lanes(a.bias_drift_cov, h) * splat(bias_decay);
+      m.pww[j] = splat(top);
+      m.pwb[j] = m.pwd[j] = V{};
+      m.mu[j] = splat(j == kModelQuiet ? 1.0 : kMinProbability);
+    }
+    m.bias_ref = lanes(a.bias_dps, h);
+  }
+  in_flight_ = true;
+}
+
+void FlightFilter::resume_in_flight(const FlightResume& r) {
+  reset();
+  AlignmentState a;
+  if (r.liftoff_known && r.has_alignment) {
+    // The wander added since lift-off: n predictions of phi^2 P + q sum to
+    // phi^2n P + q (1 - phi^2n) / (1 - phi^2); the bias mean stays bias_ref.
+    constexpr double kT = 0.04;
+    const double n = std::max(r.flight_time_s, 0.0) / kT;
+    const double decay = std::pow(gm_phi_, n);
+    const double grown = gm_q_ * (1.0 - decay * decay) / std::max(1.0 - gm_phi_ * gm_phi_, 1e-300);
+    a = r.align;
+    a.bias_var_dps2 = decay * decay * a.bias_var_dps2 + Vec3::Constant(grown);
+    resume_models(a, decay);
+    aligned_ = true;
+    return;
+  }
+  // Lift-off unknown (or no alignment kept): the nominal bias, its turn-on
+  // and in-run doubt, held constant (phi = 1; the random walk still grows it).
+  a.bias_var_dps2 = Vec3::Constant(sq(params_.turn_on_bias_sigma_dps) + sq(params_.bias_gm_sigma_dps));
+  a.drift_var = Vec3::Constant(sq(params_.drift_sigma_deg_per_sqrt_s));
+  resume_models(a, 1.0);
+  consts_.phi = consts_.phi2 = splat(1.0);
+  consts_.gq = splat(pad_bias_q_);
+  if (!r.liftoff_known) stages_.finish(program_);
+  aligned_ = false;
+}
+
 Vec3 FlightFilter::rate_dps() const { return Vec3(ax_[0].w, ax_[1].w, ax_[2].w); }
 
 Mat3 FlightFilter::rate_covariance_dps2() const {
@@ -358,6 +415,15 @@ void FlightFilter::apply_event(int stage) {
     }
     in_flight_ = true;
     aligned_ = true;  // the filter navigates in flight whatever the pad gave; sigma says how well
+    for (int i = 0; i < 3; ++i) {
+      const FlightModels& m = m_[half(i)];
+      const int l = lane(i);
+      liftoff_align_.bias_dps[i] = m.xb[kModelQuiet][l];
+      liftoff_align_.drift[i] = m.xd[kModelQuiet][l];
+      liftoff_align_.bias_var_dps2[i] = m.pbb[kModelQuiet][l];
+      liftoff_align_.drift_var[i] = m.pdd[kModelQuiet][l];
+      liftoff_align_.bias_drift_cov[i] = m.pbd[kModelQuiet][l];
+    }
   }
   const Vec3& nominal = program_.stages[static_cast<std::size_t>(stage)].rate_dps;
   const Vec3 d = nominal - applied_nominal_;

@@ -53,6 +53,11 @@ void PaperFilter::on_liftoff(double /*t_s*/) {
   }
 }
 
+void PaperFilter::resume_in_flight(const FlightResume& r) {
+  reset();
+  if (!r.liftoff_known) stages_.finish(program_);
+}
+
 void PaperFilter::bound_covariance() {
   p_ = 0.5 * (p_ + p_.transpose());
   bool repaired = false;

@@ -1,4 +1,4 @@
-add_library(bins_executive STATIC executive.cpp)
+add_library(bins_executive STATIC executive.cpp executive_restart.cpp restart_record.cpp)
 target_link_libraries(bins_executive PUBLIC bins_fw_options PRIVATE bins_fw_flight_path)
 # The tick driver runs every period: -O3 as the estimation library
 # (measured: tests/perf/tick_cost.py, -57 instructions a tick).

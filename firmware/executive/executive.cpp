@@ -1,5 +1,7 @@
 #include "bins/executive/executive.hpp"
 
+#include "executive_detail.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdarg>
@@ -9,17 +11,7 @@
 namespace bins {
 
 namespace {
-enum WarnClass : int {
-  kWarnSlip = 0,
-  kWarnOverrun,
-  kWarnReject,
-  kWarnSequence,
-  kWarnSilence,
-  kWarnTx,
-  kWarnInput,
-  kWarnCommand,
-  kNumWarnClasses
-};
+using namespace exec_detail;  // the warning classes
 // The capture window is bounded by its deadline; this bounds the wake-ups in it.
 constexpr int kMaxCaptureWaits = 8;
 
@@ -50,6 +42,7 @@ ExecStatus Executive::start_at(hal::MonoNs start_ns) {
   next_deadline_ = start_ns + period_ns_;
   started_ = true;
   prev_gyro_ = w_.gyro->counters();
+  restore(start_ns);
   return ExecStatus::kOk;
 }
 
@@ -110,7 +103,7 @@ void Executive::run_cycle(hal::MonoNs deadline, hal::MonoNs wake) {
   counters_.last_lateness_ns = lateness;
   if (lateness > counters_.max_lateness_ns) counters_.max_lateness_ns = lateness;
   ++counters_.ticks;
-  health_ = sticky_;
+  health_ = sticky_ | persistent_;
   sticky_ = 0;
   // Missed deadlines are skipped, not replayed: the grid keeps its phase.
   std::int64_t advance = 1;
@@ -151,6 +144,7 @@ void Executive::run_cycle(hal::MonoNs deadline, hal::MonoNs wake) {
   prev_repairs_ = repairs;
   publish(begin);
   write_discretes();
+  if (record_due_) write_record(begin);
   if (w_.flags != nullptr) w_.flags->service(clock.utc_now(), period_ns_ / 8);
   end_cycle(begin);
 }
@@ -316,6 +310,8 @@ FilterInput Executive::filter_input(const hal::GyroSample& s) {
   if (liftoff_pending_ && s.t_ns >= liftoff_ns_) {
     liftoff_pending_ = false;
     lifted_off_ = true;
+    entry_ = FlightEntry::kLiftoff;
+    record_due_ = w_.restart != nullptr;
     w_.filter->on_liftoff(filter_time_s(liftoff_ns_));
   }
   FilterInput in;

@@ -49,6 +49,13 @@ void load_runtime_section(TableReader& root, protocol::RuntimeParams& p) {
   t.integer("rt_priority", p.rt_priority, 0, 99);
   t.boolean("lock_memory", p.lock_memory);
   t.number("stats_interval_s", p.stats_interval_s, 0.0, 3600.0);
+  std::string path = p.restart_record_path.data();
+  t.string("restart_record_path", path, protocol::kRestartPathMax);
+  if (!t.failed() && !path.empty() && (path[0] != '/' || path.back() == '/')) {
+    t.fail("restart_record_path", "must be empty or an absolute file path");
+  } else if (!t.failed()) {
+    p.restart_record_path = protocol::RuntimeParams::make_path(path.c_str());
+  }
   t.finish();
 }
 

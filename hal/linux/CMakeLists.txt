@@ -5,6 +5,11 @@ add_library(bins_hal_linux_can STATIC socketcan_iface.cpp posix_clock.cpp)
 target_include_directories(bins_hal_linux_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bins_hal_linux_can PUBLIC bins_hal_api PRIVATE bins_strict bins_fw_flight_path)
 
+# Restart record file (/run): temp file + rename.
+add_library(bins_hal_linux_restart STATIC file_restart_store.cpp)
+target_include_directories(bins_hal_linux_restart PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bins_hal_linux_restart PUBLIC bins_hal_api PRIVATE bins_strict bins_fw_flight_path)
+
 # libgpiod discrete lines.
 # Debounce logic is header-only (gpio_debounce.hpp, also used by the sim lines);
 # the backend needs libgpiod >= 1.6 (v1 API).

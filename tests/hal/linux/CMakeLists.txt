@@ -13,6 +13,10 @@ add_executable(bins_rx_time_anchor_test rx_time_anchor_test.cpp)
 target_link_libraries(bins_rx_time_anchor_test PRIVATE bins_test_main bins_hal_linux_can)
 gtest_discover_tests(bins_rx_time_anchor_test PROPERTIES LABELS unit)
 
+add_executable(bins_file_restart_store_test file_restart_store_test.cpp)
+target_link_libraries(bins_file_restart_store_test PRIVATE bins_test_main bins_hal_linux_restart)
+gtest_discover_tests(bins_file_restart_store_test PROPERTIES LABELS unit)
+
 add_executable(bins_socketcan_test socketcan_test.cpp)
 target_link_libraries(bins_socketcan_test PRIVATE bins_test_main bins_hal_linux_can)
 # One UML boot for the whole group.

@@ -34,6 +34,9 @@ struct ExecutiveParams {
   double phase_margin_s = -0.001;  // target deadline relative to the sample (-: before it)
   double sample_wait_s = 0.015;    // capture window after the deadline (< period_s)
   double phase_gain = 0.3;         // tracking gain (acquisition takes the first error whole)
+  // A restart record whose lift-off is older than this is ignored (a flight
+  // long over, e.g. a bench run earlier in the same boot).
+  double restart_max_age_s = 3600.0;
   bool operator==(const ExecutiveParams&) const = default;
 };
 

@@ -3,7 +3,8 @@
 // into the status frame's 2-bit Mode signal (values 0..3: a fifth mode needs
 // a wider signal), HealthBit n is bit n of the status frame's 18-bit Health
 // field (see firmware/protocol/bins.dbc) and of hal::EstimateMessage::health.
-// Never renumber; append. Bits 15..17 are free (sent as 0 until assigned).
+// Never renumber; append. All 18 wire bits are assigned: a new bit needs a
+// wider Health signal.
 #include <cstdint>
 
 namespace bins {
@@ -43,7 +44,9 @@ enum HealthBit : std::uint32_t {
   kHealthDroppedFrames = 14,   // receive queue overflow seen this tick
   kHealthTleStale = 15,        // a mapped satellite's TLE epoch is beyond visibility.max_tle_age_h (informational)
   kHealthManoeuvre = 16,       // the flight filter sees the vehicle off its programme (informational)
-  kNumHealthBits = 17,
+  kHealthRestarted = 17,       // in flight since start-up without seeing lift-off: resumed from the restart
+                               // record, or (with not_aligned) lift-off time unknown (informational)
+  kNumHealthBits = 18,
 };
 inline constexpr std::uint32_t kHealthWireBits = 18;  // BinsStatus.Health width
 static_assert(kNumHealthBits <= kHealthWireBits, "every health bit must fit the status frame");
@@ -59,7 +62,8 @@ constexpr const char* health_bit_name(std::uint32_t bit) {
   constexpr const char* kNames[kNumHealthBits] = {
       "sensor_silent",  "rejecting",    "outlier_rejected", "sequence_error",  "transport_error", "overrun",
       "slip",           "tx_error",     "bus_down",         "filter_reopened", "not_aligned",     "schedule_stale",
-      "invalid_sample", "filter_fault", "dropped_frames",   "tle_stale",       "manoeuvre"};
+      "invalid_sample", "filter_fault", "dropped_frames",   "tle_stale",       "manoeuvre",
+      "restarted"};
   return bit < kNumHealthBits ? kNames[bit] : "?";
 }
 

@@ -71,6 +71,9 @@ inline bool calibration_inverse(const Mat3& m, const Vec3& bias, Mat3& inv) {
 class StageTracker {
  public:
   void reset() { stage_ = -1; }
+  // As if every stage had been entered: no further events (the programme is
+  // not followed, e.g. a flight resumed with its lift-off time unknown).
+  void finish(const FlightProgram& p) { stage_ = static_cast<int>(p.num_stages) - 1; }
   // Returns true when `in_flight`/`flight_time_s` put the sample in a later
   // stage than the previous sample (new stage index in stage()).
   bool advance(const FlightProgram& p, bool in_flight, double flight_time_s) {

@@ -43,6 +43,10 @@ class PaperFilter final : public RateFilter {
   bool reopened_last_step() const override { return reopened_; }
   const FilterCounters& counters() const override { return counters_; }
 
+  // Lift-off unknown: no programme restarts (stage times unknown); known:
+  // the next sample's flight time selects the stage (reset() suffices).
+  void resume_in_flight(const FlightResume& r) override;
+
   const PaperFilterParams& params() const { return params_; }
 
  private:

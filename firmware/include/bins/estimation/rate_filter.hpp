@@ -48,6 +48,30 @@ struct FilterCounters {
   std::uint64_t manoeuvre_entries = 0;   // flight: times manoeuvre() became true
 };
 
+// What a filter keeps from the pad alignment, per instrument axis (the
+// quiet model's state at lift-off; flight_filter.hpp): the gyro bias (after
+// the calibration's nominal bias), the drift coefficient and their
+// covariance. Saved in the restart record (executive/restart_record.hpp).
+struct AlignmentState {
+  Vec3 bias_dps = Vec3::Zero();
+  Vec3 drift = Vec3::Zero();  // deg/sqrt(s)
+  Vec3 bias_var_dps2 = Vec3::Zero();
+  Vec3 drift_var = Vec3::Zero();       // (deg/sqrt(s))^2
+  Vec3 bias_drift_cov = Vec3::Zero();  // deg^2/s^1.5
+};
+
+// Start in flight without having seen lift-off (a restarted firmware).
+struct FlightResume {
+  // true: lift-off time and alignment known (restart record): the programme
+  // is followed from flight time flight_time_s on. false: lift-off time
+  // unknown: the programme's steps are not applied, the bias is the
+  // calibration's nominal with the turn-on and in-run uncertainty.
+  bool liftoff_known = false;
+  double flight_time_s = 0.0;  // lift-off to the resume, s (liftoff_known)
+  bool has_alignment = false;  // align is the pad alignment (liftoff_known)
+  AlignmentState align{};
+};
+
 class RateFilter {
  public:
   virtual ~RateFilter() = default;
@@ -72,6 +96,19 @@ class RateFilter {
   // True while the filter sees the vehicle manoeuvring (off its programme).
   virtual bool manoeuvre() const { return false; }
   virtual const FilterCounters& counters() const = 0;
+  // The alignment the filter took into flight at lift-off: false (out
+  // unchanged) before lift-off or for a filter without one (paper).
+  virtual bool liftoff_alignment(AlignmentState& out) const {
+    (void)out;
+    return false;
+  }
+  // Back to power-on, then in flight as `r` says; the next step()s carry
+  // in_flight. Init-time (start-up), no heap. Default: reset() only (the
+  // steps' in_flight/flight_time_s do the rest).
+  virtual void resume_in_flight(const FlightResume& r) {
+    (void)r;
+    reset();
+  }
 };
 
 }  // namespace bins

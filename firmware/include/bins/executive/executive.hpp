@@ -40,6 +40,21 @@
 // its command is applied this tick) or in the drain (its command waits for
 // the next tick's poll); the record counts both.
 //
+// Restart (executive/README.md, "Restart"): with a hal::RestartStore wired,
+// start() reads the restart record once. A valid record of this boot (and of
+// the filter in use) starts the executive in flight with the recorded
+// lift-off time, filter time origin and alignment: NAVIGATE from the first
+// accepted sample, health bit `restarted`. A rejected record is counted and
+// logged with its reason and ignored. Then, still in start(), if not in
+// flight and the lift-off discrete already reads asserted (no edge will
+// come): in flight with the lift-off time unknown (taken as start; the
+// filter does not follow the programme and takes the bias from the nominal:
+// RateFilter::resume_in_flight), health bits `restarted` + `not_aligned`.
+// Either way never ALIGN again. When lift-off is latched normally, the
+// record is written once, after that tick's publish (a failure is counted
+// and logged; the loop goes on). Start-up and the one write are the only
+// store calls; no heap.
+//
 // Ownership: all collaborators are wired once at construction and outlive
 // the executive. No heap, no exceptions; tick() is bounded.
 #include <array>
@@ -50,11 +65,13 @@
 #include "bins/estimation/rate_filter.hpp"
 #include "bins/executive/flag_source.hpp"
 #include "bins/executive/phase_lock.hpp"
+#include "bins/executive/restart_record.hpp"
 #include "bins/hal/clock.hpp"
 #include "bins/hal/command_input.hpp"
 #include "bins/hal/discrete_io.hpp"
 #include "bins/hal/estimate_output.hpp"
 #include "bins/hal/gyro_input.hpp"
+#include "bins/hal/restart_store.hpp"
 
 namespace bins {
 
@@ -96,6 +113,13 @@ struct ExecutiveCounters {
   std::int64_t last_lateness_ns = 0;
   std::int64_t last_capture_wait_ns = 0;  // time spent in this tick's capture window
   std::int64_t last_cycle_ns = 0;
+  // Restart (see "Restart" above): how the executive entered flight, the
+  // records rejected at start-up, and the record writes.
+  std::uint64_t restart_resumed = 0;          // 1: in flight from a valid restart record
+  std::uint64_t restart_liftoff_unknown = 0;  // 1: in flight at start-up, lift-off discrete asserted, no record
+  std::uint64_t restart_records_rejected = 0;
+  std::uint64_t restart_writes = 0;
+  std::uint64_t restart_write_errors = 0;  // record not written (store failure, boot id unknown)
   std::uint64_t rejected_total() const { return rejected_invalid + rejected_gate + rejected_sequence; }
 };
 
@@ -110,6 +134,15 @@ struct ExecutiveWiring {
   FlagSource* flags = nullptr;             // optional
   WarningSink* warnings = nullptr;         // optional
   SampleObserver* observer = nullptr;      // optional
+  hal::RestartStore* restart = nullptr;    // optional: restart record (resume in flight after a restart)
+};
+
+// How the executive entered flight.
+enum class FlightEntry : std::uint8_t {
+  kNone = 0,            // on the pad
+  kLiftoff = 1,         // lift-off seen (discrete edge, command, time trigger)
+  kResumed = 2,         // restart record: lift-off time and alignment known
+  kLiftoffUnknown = 3,  // discrete asserted at start-up, no valid record
 };
 
 enum class ExecStatus : std::uint8_t { kOk = 0, kNotWired = 1, kBadParams = 2, kNotStarted = 3 };
@@ -133,6 +166,9 @@ class Executive {
   hal::MonoNs start_ns() const { return start_ns_; }
 
   Mode mode() const { return mode_; }
+  FlightEntry flight_entry() const { return entry_; }
+  // The restart record's decode status at start() (kOk also when none was read).
+  RecordStatus restart_record_status() const { return record_status_; }
   bool in_flight() const { return lifted_off_; }
   hal::MonoNs liftoff_ns() const { return liftoff_ns_; }
   std::uint32_t health() const { return health_; }
@@ -159,6 +195,11 @@ class Executive {
   void publish(hal::MonoNs now);
   void warn(int cls, hal::MonoNs now, const char* fmt, ...) __attribute__((format(printf, 4, 5)));
   double filter_time_s(hal::MonoNs t) const;  // s since sensor_origin_ns_ (filter time above)
+  // Restart (executive_restart.cpp): start-up only, and the one record write.
+  void restore(hal::MonoNs now);
+  void resume_from(const RestartRecord& r, hal::MonoNs now);
+  void enter_flight_unknown(hal::MonoNs now);
+  void write_record(hal::MonoNs now);
 
   ExecutiveParams p_;
   ExecutiveWiring w_;
@@ -178,6 +219,11 @@ class Executive {
   bool liftoff_pending_ = false;  // lift-off known, waiting for the first sample at/after it
   hal::MonoNs liftoff_ns_ = 0;
   std::uint32_t liftoff_rises_seen_ = 0;
+  FlightEntry entry_ = FlightEntry::kNone;
+  RecordStatus record_status_ = RecordStatus::kOk;
+  bool record_due_ = false;  // lift-off applied: write the record after this tick's publish
+  bool have_boot_id_ = false;
+  hal::BootId boot_id_{};
 
   bool have_origin_ = false;
   hal::MonoNs sensor_origin_ns_ = 0;  // the sensor's power-on: first sample - one period
@@ -193,12 +239,13 @@ class Executive {
 
   std::uint32_t health_ = 0;        // this tick's bits
   std::uint32_t sticky_ = 0;        // bits carried into the next tick (tx error, overrun)
+  std::uint32_t persistent_ = 0;    // bits set on every tick (restarted)
   bool sample_this_tick_ = false;   // an accepted sample was folded in
   bool stepped_this_tick_ = false;  // the filter was stepped (predicted) this tick
   hal::MonoNs newest_sample_ns_ = 0;
   std::uint32_t visibility_ = 0;
 
-  static constexpr int kWarnClasses = 8;  // checked against the class enum in executive.cpp
+  static constexpr int kWarnClasses = 9;  // checked against the class enum in executive.cpp
   std::array<hal::MonoNs, kWarnClasses> last_warn_ns_{};
   std::array<bool, kWarnClasses> warned_once_{};
 

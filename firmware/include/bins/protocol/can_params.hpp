@@ -48,10 +48,20 @@ struct CanParams {
 //   stats_interval_s = 0.0     # >0: a counters line on stderr every interval
 // Failing to get SCHED_FIFO or mlockall is a warning, not an error. (The
 // phase lock and capture window are the executive's: [executive].)
+inline constexpr std::size_t kRestartPathMax = 200;
+
 struct RuntimeParams {
+  static constexpr std::array<char, kRestartPathMax + 1> make_path(const char* s) {
+    std::array<char, kRestartPathMax + 1> a{};
+    for (std::size_t i = 0; i < kRestartPathMax && s[i] != '\0'; ++i) a[i] = s[i];
+    return a;
+  }
   std::uint32_t rt_priority = 0;
   bool lock_memory = false;
   double stats_interval_s = 0.0;
+  // The restart record's file (hal/linux/file_restart_store.hpp): absolute,
+  // up to kRestartPathMax characters; empty: no record (no resume in flight).
+  std::array<char, kRestartPathMax + 1> restart_record_path = make_path("/run/bins-fw/restart.rec");
   bool operator==(const RuntimeParams&) const = default;
 };
 
