@@ -337,53 +337,63 @@ bool FlightFilter::liftoff_alignment(AlignmentState& out) const {
 }
 
 // Every model of every axis from `a` (the bias-drift covariance x
-// bias_decay: the wander's decay since lift-off),
-// the rate unknown, the quiet model certain: the lift-off block of
-// apply_event for a state that was not the pad's a moment ago.
-void FlightFilter::resume_models(const AlignmentState& a, double bias_decay) {
-  const double top = params_.max_variance_dps2;
+// bias_decay: the wander's decay since lift-off), the rate w with variance
+// max_variance_dps2 (unknown: the first sample sets it), the models equally
+// likely: a restart can come in any phase of the flight, and the quiet
+// model alone, certain from its first samples, was overconfident while the
+// vehicle manoeuvred (restart_test: NEES of the first 5 s 13 on the
+// combined profile, 3.9 with the models equally likely).
+void FlightFilter::resume_models(const AlignmentState& a, double bias_decay, const Vec3& w) {
   for (int h = 0; h < 2; ++h) {
     FlightModels& m = m_[h];
     for (int j = 0; j < M; ++j) {
+      m.xw[j] = lanes(w, h);
       m.xb[j] = lanes(a.bias_dps, h);
       m.xd[j] = lanes(a.drift, h);
+      m.pww[j] = splat(params_.max_variance_dps2);
       m.pbb[j] = lanes(a.bias_var_dps2, h);
       m.pdd[j] = lanes(a.drift_var, h);
       m.pbd[j] = lanes(a.bias_drift_cov, h) * splat(bias_decay);
-      m.pww[j] = splat(top);
       m.pwb[j] = m.pwd[j] = V{};
-      m.mu[j] = splat(j == kModelQuiet ? 1.0 : kMinProbability);
+      m.mu[j] = splat(1.0 / M);
     }
     m.bias_ref = lanes(a.bias_dps, h);
   }
   in_flight_ = true;
+  combine();
 }
 
 void FlightFilter::resume_in_flight(const FlightResume& r) {
   reset();
   AlignmentState a;
-  if (r.liftoff_known && r.has_alignment) {
+  // Without an alignment: the nominal bias with its turn-on and in-run doubt.
+  a.bias_var_dps2 = Vec3::Constant(sq(params_.turn_on_bias_sigma_dps) + sq(params_.bias_gm_sigma_dps));
+  a.drift_var = Vec3::Constant(sq(params_.drift_sigma_deg_per_sqrt_s));
+  if (!r.liftoff_known) {
+    // No programme; the bias a random constant (phi = 1; the random walk
+    // still grows it), not a wander about a lift-off estimate.
+    resume_models(a, 1.0, params_.earth_rate_dps);
+    consts_.phi = consts_.phi2 = splat(1.0);
+    consts_.gq = splat(pad_bias_q_);
+    stages_.finish(program_);
+    aligned_ = false;
+    return;
+  }
+  // The programme from its stage now on (later events as usual).
+  const int st = std::max(stages_.enter(program_, r.flight_time_s), 0);
+  applied_nominal_ = program_.stages[static_cast<std::size_t>(st)].rate_dps;
+  double decay = 1.0;
+  if (r.has_alignment) {
     // The wander added since lift-off: n predictions of phi^2 P + q sum to
     // phi^2n P + q (1 - phi^2n) / (1 - phi^2); the bias mean stays bias_ref.
     constexpr double kT = 0.04;
-    const double n = std::max(r.flight_time_s, 0.0) / kT;
-    const double decay = std::pow(gm_phi_, n);
+    decay = std::pow(gm_phi_, std::max(r.flight_time_s, 0.0) / kT);
     const double grown = gm_q_ * (1.0 - decay * decay) / std::max(1.0 - gm_phi_ * gm_phi_, 1e-300);
     a = r.align;
     a.bias_var_dps2 = decay * decay * a.bias_var_dps2 + Vec3::Constant(grown);
-    resume_models(a, decay);
-    aligned_ = true;
-    return;
   }
-  // Lift-off unknown (or no alignment kept): the nominal bias, its turn-on
-  // and in-run doubt, held constant (phi = 1; the random walk still grows it).
-  a.bias_var_dps2 = Vec3::Constant(sq(params_.turn_on_bias_sigma_dps) + sq(params_.bias_gm_sigma_dps));
-  a.drift_var = Vec3::Constant(sq(params_.drift_sigma_deg_per_sqrt_s));
-  resume_models(a, 1.0);
-  consts_.phi = consts_.phi2 = splat(1.0);
-  consts_.gq = splat(pad_bias_q_);
-  if (!r.liftoff_known) stages_.finish(program_);
-  aligned_ = false;
+  resume_models(a, decay, applied_nominal_);
+  aligned_ = r.has_alignment;
 }
 
 Vec3 FlightFilter::rate_dps() const { return Vec3(ax_[0].w, ax_[1].w, ax_[2].w); }

@@ -48,3 +48,7 @@ gtest_discover_tests(bins_tick_driver_test PROPERTIES LABELS unit)
 add_executable(bins_restart_record_test restart_record_test.cpp)
 target_link_libraries(bins_restart_record_test PRIVATE bins_executive bins_test_main)
 gtest_discover_tests(bins_restart_record_test PROPERTIES LABELS unit)
+
+add_executable(bins_restart_test restart_test.cpp)
+target_link_libraries(bins_restart_test PRIVATE bins_executive bins_filter_bank bins_sim_rig bins_test_main)
+gtest_discover_tests(bins_restart_test PROPERTIES LABELS unit)

@@ -74,6 +74,12 @@ class StageTracker {
   // As if every stage had been entered: no further events (the programme is
   // not followed, e.g. a flight resumed with its lift-off time unknown).
   void finish(const FlightProgram& p) { stage_ = static_cast<int>(p.num_stages) - 1; }
+  // As if the stages up to the one at flight_time_s had been entered (a
+  // resumed flight); returns that stage.
+  int enter(const FlightProgram& p, double flight_time_s) {
+    stage_ = p.stage_at(flight_time_s);
+    return stage_;
+  }
   // Returns true when `in_flight`/`flight_time_s` put the sample in a later
   // stage than the previous sample (new stage index in stage()).
   bool advance(const FlightProgram& p, bool in_flight, double flight_time_s) {

@@ -117,18 +117,19 @@ class FlightFilter final : public RateFilter {
   const FilterCounters& counters() const override { return counters_; }
   // The quiet model's bias and drift at lift-off (apply_event of stage 0).
   bool liftoff_alignment(AlignmentState& out) const override;
-  // Resume in flight (restarted firmware). Lift-off known: every model from
-  // the recorded alignment, the bias variance grown by the Gauss-Markov
-  // wander over r.flight_time_s (what the uninterrupted filter's predictions
-  // added); the programme's stage at the next sample's flight time is
-  // applied by that step. Lift-off unknown: the programme is not followed
-  // (no events), the bias starts at the calibration's nominal with variance
+  // Resume in flight (restarted firmware). Both cases: the rate unknown
+  // (variance max_variance_dps2: the first sample sets it) and the three
+  // models equally likely (the vehicle may be manoeuvring). Lift-off known:
+  // the bias and drift from the recorded alignment, the bias variance grown
+  // by the Gauss-Markov wander over r.flight_time_s (what the uninterrupted
+  // filter's predictions added), the programme followed from its stage at
+  // r.flight_time_s on. Lift-off unknown: the programme is not followed (no
+  // events), the bias starts at the calibration's nominal with variance
   // turn_on_bias_sigma^2 + bias_gm_sigma^2 and is a random constant (+ its
   // random walk), not a wander about a lift-off estimate: in flight the rate
   // and a constant bias are one observable, so the rate's variance keeps the
   // bias's doubt instead of the Gauss-Markov decay forgetting it; aligned()
-  // stays false. Both: the rate itself is unknown (variance
-  // max_variance_dps2: the first sample sets it).
+  // stays false.
   void resume_in_flight(const FlightResume& r) override;
 
   // Diagnostics/tests: model probabilities and the mixture's state of an axis.
@@ -153,7 +154,8 @@ class FlightFilter final : public RateFilter {
     double consider_var = 0.0;  // consider variance already given to the bias
   };
 
-  void resume_models(const AlignmentState& a, double bias_decay);  // resume_in_flight's model state
+  // resume_in_flight's model state.
+  void resume_models(const AlignmentState& a, double bias_decay, const Vec3& w);
   void set_consts();  // consts_, consider_*_ from params_ and the members above (configure, constructor)
   void apply_event(int stage);
   void add_consider();
