@@ -171,7 +171,8 @@ int run_firmware(const Params& params, const Backends& b, const RunOptions& opt)
   if (opt.hooks != nullptr) opt.hooks->stopping();
   // A clean end closes the flight: the next start must not resume it.
   if (b.restart != nullptr && b.restart->clear() != hal::Status::kOk) {
-    std::fprintf(stderr, "bins-fw: warning: restart record not removed (%s)\n", std::strerror(b.restart->counters().last_errno));
+    std::fprintf(stderr, "bins-fw: warning: restart record not removed (%s)\n",
+                 std::strerror(b.restart->counters().last_errno));
   }
   print_counters("final", ex, gyro, out, b.can->counters());
   timing.print();

@@ -20,7 +20,8 @@ void Executive::restore(hal::MonoNs now) {
     } else if (st == hal::Status::kOk) {
       RestartRecord r;
       record_status_ = decode_restart_record(buf.data(), n, boot_id_, now, p_.restart_max_age_s, r);
-      if (record_status_ == RecordStatus::kOk && r.filter != w_.filter->kind()) record_status_ = RecordStatus::kBadField;
+      if (record_status_ == RecordStatus::kOk && r.filter != w_.filter->kind())
+        record_status_ = RecordStatus::kBadField;
       if (record_status_ == RecordStatus::kOk) {
         resume_from(r, now);
         return;
@@ -71,8 +72,9 @@ void Executive::enter_flight_unknown(hal::MonoNs now) {
   entry_ = FlightEntry::kLiftoffUnknown;
   persistent_ |= health_mask(kHealthRestarted);
   counters_.restart_liftoff_unknown = 1;
-  warn(kWarnRestart, now, "lift-off discrete asserted at start-up and no valid restart record: "
-                          "in flight, lift-off time unknown (programme not followed, bias from the nominal)");
+  warn(kWarnRestart, now,
+       "lift-off discrete asserted at start-up and no valid restart record: "
+       "in flight, lift-off time unknown (programme not followed, bias from the nominal)");
 }
 
 void Executive::write_record(hal::MonoNs now) {

@@ -89,8 +89,8 @@ std::size_t encode_restart_record(const RestartRecord& r, std::uint8_t* buf, std
   return kRestartRecordBytes;
 }
 
-RecordStatus decode_restart_record(const std::uint8_t* buf, std::size_t n, const hal::BootId& boot,
-                                   hal::MonoNs now_ns, double max_age_s, RestartRecord& out) {
+RecordStatus decode_restart_record(const std::uint8_t* buf, std::size_t n, const hal::BootId& boot, hal::MonoNs now_ns,
+                                   double max_age_s, RestartRecord& out) {
   if (buf == nullptr || n != kRestartRecordBytes) return RecordStatus::kBadLength;
   if (get(buf, 4) != kRestartMagic) return RecordStatus::kBadMagic;
   if (get(buf + 4, 2) != kRestartVersion) return RecordStatus::kBadVersion;

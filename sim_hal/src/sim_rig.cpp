@@ -21,6 +21,7 @@ ExecutiveWiring wiring(hal::Clock& clock, hal::GyroInput& gyro, hal::SampleWait&
   w.warnings = x.warnings;
   w.flags = x.flags;
   w.discretes = x.discretes;
+  w.restart = x.restart;
   return w;
 }
 }  // namespace

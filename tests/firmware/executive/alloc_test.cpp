@@ -25,6 +25,7 @@
 #include "bins/sim/alloc_hook.hpp"
 #include "bins/sim/sim_clock.hpp"
 #include "bins/sim/sim_gyro_input.hpp"
+#include "bins/sim/sim_restart_store.hpp"
 #include "bins/sim/sim_rig.hpp"
 #include "bins/visibility/constellation.hpp"
 #include "bins/visibility/flag_source.hpp"
@@ -87,6 +88,8 @@ class AllocatingFilter final : public RateFilter {
   bool aligned() const override { return f_.aligned(); }
   bool reopened_last_step() const override { return f_.reopened_last_step(); }
   const FilterCounters& counters() const override { return f_.counters(); }
+  bool liftoff_alignment(AlignmentState& out) const override { return f_.liftoff_alignment(out); }
+  void resume_in_flight(const FlightResume& r) override { f_.resume_in_flight(r); }
   bool allocate = false;
 
  private:
@@ -267,6 +270,65 @@ TEST_P(NoHeapAfterInit, CanPathThroughPadLiftoffStaging) {
   EXPECT_GT(r.accepted, 3700u);
   EXPECT_NE(r.flags_seen, 0u);
   EXPECT_EQ(r.allocations, 0u) << "heap allocations in the flight loop (CAN path)";
+}
+
+// The lift-off discrete, asserted since before start-up (no edge).
+class AssertedDiscretes final : public hal::DiscreteIo {
+ public:
+  hal::Status read_inputs(hal::DiscreteInputs& out) override {
+    out = hal::DiscreteInputs{};
+    out.levels = 1u << hal::kInLiftoff;
+    return hal::Status::kOk;
+  }
+  hal::Status write_outputs(std::uint64_t) override { return hal::Status::kOk; }
+  const hal::DiscreteCounters& counters() const override { return c_; }
+
+ private:
+  hal::DiscreteCounters c_{};
+};
+
+std::uint64_t count_ticks(Executive& ex, int ticks) {
+  alloc::reset();
+  Eigen::internal::set_is_malloc_allowed(false);
+  alloc::begin_counting();
+  for (int k = 0; k < ticks; ++k) (void)ex.tick();
+  alloc::end_counting();
+  Eigen::internal::set_is_malloc_allowed(true);
+  return alloc::counted();
+}
+
+// The restart path: the record written in the loop at lift-off, then a
+// restarted executive (new filter, same clock, input and store) resumed
+// from it, and one started with the record gone and the discrete asserted.
+TEST_P(NoHeapAfterInit, RestartRecordWriteResumeAndLiftoffUnknown) {
+  ASSERT_TRUE(alloc::hook_linked());
+  const Params p = loop_params();
+  sim::SimRestartStore store;
+  sim::DirectRig rig(p, GetParam());
+  RingOutput out;
+  sim::RigExtras x;
+  x.restart = &store;
+  ASSERT_EQ(rig.start(1, 0, out, x), ExecStatus::kOk);
+  EXPECT_EQ(count_ticks(rig.executive(), 1000), 0u) << "heap allocations through lift-off and the record write";
+  EXPECT_EQ(store.counters().writes, 1u);
+  for (const bool record : {true, false}) {
+    if (!record) (void)store.clear();
+    FilterBank bank(p);
+    AssertedDiscretes disc;
+    ExecutiveWiring w;
+    w.clock = &rig.clock();
+    w.gyro = &rig.gyro();
+    w.sample_wait = &rig.gyro();
+    w.output = &out;
+    w.filter = &bank.get(GetParam());
+    w.restart = &store;
+    w.discretes = &disc;
+    Executive ex(p.executive, w);
+    ASSERT_EQ(ex.start(), ExecStatus::kOk);
+    EXPECT_EQ(ex.flight_entry(), record ? FlightEntry::kResumed : FlightEntry::kLiftoffUnknown);
+    EXPECT_EQ(count_ticks(ex, 500), 0u) << "heap allocations in a restarted flight (record " << record << ")";
+    EXPECT_EQ(ex.mode(), Mode::kNavigate);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllFilters, NoHeapAfterInit, ::testing::Values(FilterKind::kPaper, FilterKind::kFlight),

@@ -6,9 +6,9 @@
 // prior) through the stage change at 110 s, to 160 s after lift-off.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
-#include <array>
 #include <optional>
 #include <string>
 
@@ -61,9 +61,9 @@ struct Window {
 };
 
 struct RunResult {
-  Window w;                      // from restart + kSettleS to the end (same window without a restart)
-  Window early;                  // the restarted executive's first kSettleS (settling)
-  int ticks_to_valid = -1;       // after the restart: first NAVIGATE estimate with a sample
+  Window w;                 // from restart + kSettleS to the end (same window without a restart)
+  Window early;             // the restarted executive's first kSettleS (settling)
+  int ticks_to_valid = -1;  // after the restart: first NAVIGATE estimate with a sample
   bool align_after_restart = false;
   bool restarted_bit_every_tick = true;
   bool not_aligned_bit_every_tick = true;
@@ -154,8 +154,7 @@ RunResult fly(std::uint64_t seed, Restart how, DynamicsModel dyn) {
     }
     r.align_after_restart = r.align_after_restart || m.mode == static_cast<std::uint8_t>(Mode::kAlign);
     r.restarted_bit_every_tick = r.restarted_bit_every_tick && (m.health & health_mask(kHealthRestarted)) != 0;
-    r.not_aligned_bit_every_tick =
-        r.not_aligned_bit_every_tick && (m.health & health_mask(kHealthNotAligned)) != 0;
+    r.not_aligned_bit_every_tick = r.not_aligned_bit_every_tick && (m.health & health_mask(kHealthNotAligned)) != 0;
     accumulate(ex2, s.gyro, s.clock.now() >= judge_ns ? r.w : r.early);
   }
   r.entry = ex2.flight_entry();
@@ -198,10 +197,11 @@ TEST_P(RestartInFlight, ResumesFromTheRecordWithinTicksAndFliesAsIfUninterrupted
     EXPECT_GE(r.ticks_to_valid, 1);
     EXPECT_LE(r.ticks_to_valid, 3) << "valid NAVIGATE estimates from the first samples";
   });
-  std::printf("%s: uninterrupted: RMS %.4f deg/s NEES %.2f (3 dof); resumed from the record: RMS %.4f NEES %.2f, "
-              "first valid estimate after %d tick(s) (worst of %d runs; judged from restart + %.0f s; NEES before: %.2f)\n",
-              to_string(dyn), ref.rms, ref.nees, res.rms, res.nees, res.worst_ticks_to_valid, kRuns, kGapS + kSettleS,
-              res.early_nees);
+  std::printf(
+      "%s: uninterrupted: RMS %.4f deg/s NEES %.2f (3 dof); resumed from the record: RMS %.4f NEES %.2f, "
+      "first valid estimate after %d tick(s) (worst of %d runs; judged from restart + %.0f s; NEES before: %.2f)\n",
+      to_string(dyn), ref.rms, ref.nees, res.rms, res.nees, res.worst_ticks_to_valid, kRuns, kGapS + kSettleS,
+      res.early_nees);
   // The resumed filter has the bias of lift-off (the record) and re-learns
   // the rate from its samples. What it lacks is what the uninterrupted
   // filter learnt about the bias in flight: on the paper truth, which flies
@@ -229,10 +229,10 @@ TEST_P(RestartInFlight, NoRecordWithTheDiscreteAssertedFliesWithHonestSigma) {
     EXPECT_GE(r.ticks_to_valid, 1);
     EXPECT_LE(r.ticks_to_valid, 3);
   });
-  std::printf("%s: uninterrupted: RMS %.4f deg/s NEES %.2f; no record, discrete asserted: RMS %.4f NEES %.2f, "
-              "first valid estimate after %d tick(s) (worst of %d runs; NEES of the first %.0f s: %.2f)\n",
-              to_string(dyn), ref.rms, ref.nees, unk.rms, unk.nees, unk.worst_ticks_to_valid, kRuns, kSettleS,
-              unk.early_nees);
+  std::printf(
+      "%s: uninterrupted: RMS %.4f deg/s NEES %.2f; no record, discrete asserted: RMS %.4f NEES %.2f, "
+      "first valid estimate after %d tick(s) (worst of %d runs; NEES of the first %.0f s: %.2f)\n",
+      to_string(dyn), ref.rms, ref.nees, unk.rms, unk.nees, unk.worst_ticks_to_valid, kRuns, kSettleS, unk.early_nees);
   // The error is the turn-on bias the filter cannot see in flight (rate and
   // a constant bias are one observable): sigma carries it, so NEES is at
   // most the band's top, and not far below (sigma not inflated beyond it).
@@ -380,6 +380,17 @@ TEST(RestartRecordPath, UnreadableBootIdNeitherResumesNorWrites) {
   EXPECT_NE(std::string(pad.s.warns.last).find("boot id"), std::string::npos) << pad.s.warns.last;
 }
 
+TEST(RestartRecordPath, AssertedDiscreteIsIgnoredWhenTheDiscreteIsNotHonoured) {
+  Pad pad;
+  pad.fly_to(5.0);
+  (void)pad.store.clear();
+  pad.s.p.executive.liftoff_from_discrete = false;
+  const Executive& ex = pad.restart(true);
+  EXPECT_EQ(ex.flight_entry(), FlightEntry::kNone);
+  EXPECT_EQ(ex.mode(), Mode::kAlign);
+  EXPECT_EQ(ex.counters().restart_records_rejected, 0u) << "no record is not a bad record";
+}
+
 TEST(RestartRecordPath, LiftoffCommandAndEdgeAfterAResumeAreIgnored) {
   Pad pad;
   pad.fly_to(5.0);
@@ -394,7 +405,8 @@ TEST(RestartRecordPath, LiftoffCommandAndEdgeAfterAResumeAreIgnored) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Dynamics, RestartInFlight,
-                         ::testing::Values(DynamicsModel::kPaper, DynamicsModel::kGravityTurn, DynamicsModel::kCombined),
+                         ::testing::Values(DynamicsModel::kPaper, DynamicsModel::kGravityTurn,
+                                           DynamicsModel::kCombined),
                          [](const auto& param_info) {
                            std::string n = to_string(param_info.param);
                            for (char& c : n) c = c == '-' ? '_' : c;

@@ -128,7 +128,7 @@ TEST(FileRestartStore, BootIdParserRejectsMalformedText) {
   hal::BootId id{};
   const std::string good = "0123abcd-4567-89ef-abcd-0123456789ab";
   EXPECT_TRUE(parse_boot_id(good.data(), good.size(), id));
-  for (const std::string& s : {std::string("0123abcd-4567-89ef-abcd-0123456789a"),   // short
+  for (const std::string& s : {std::string("0123abcd-4567-89ef-abcd-0123456789a"),    // short
                                std::string("0123abcd-4567-89ef-abcd-0123456789abc"),  // long
                                std::string("0123abcd_4567-89ef-abcd-0123456789ab"),   // separator
                                std::string("0123abcg-4567-89ef-abcd-0123456789ab"),   // not hex

@@ -20,7 +20,7 @@ import platform_stalls as ps  # noqa: E402
 
 HEALTH = ["sensor_silent", "rejecting", "outlier_rejected", "sequence_error", "transport_error", "overrun",
           "slip", "tx_error", "bus_down", "filter_reopened", "not_aligned", "schedule_stale", "invalid_sample",
-          "filter_fault", "dropped_frames", "tle_stale", "manoeuvre"]  # firmware/include/bins/core/mode.hpp, the DBC's Health comment
+          "filter_fault", "dropped_frames", "tle_stale", "manoeuvre", "restarted"]  # firmware/include/bins/core/mode.hpp, the DBC's Health comment
 NAVIGATE, ALIGN, DEGRADED = 2, 1, 3
 CMD_ID = 0x300
 

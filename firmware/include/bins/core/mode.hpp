@@ -62,8 +62,7 @@ constexpr const char* health_bit_name(std::uint32_t bit) {
   constexpr const char* kNames[kNumHealthBits] = {
       "sensor_silent",  "rejecting",    "outlier_rejected", "sequence_error",  "transport_error", "overrun",
       "slip",           "tx_error",     "bus_down",         "filter_reopened", "not_aligned",     "schedule_stale",
-      "invalid_sample", "filter_fault", "dropped_frames",   "tle_stale",       "manoeuvre",
-      "restarted"};
+      "invalid_sample", "filter_fault", "dropped_frames",   "tle_stale",       "manoeuvre",       "restarted"};
   return bit < kNumHealthBits ? kNames[bit] : "?";
 }
 

@@ -82,7 +82,7 @@ std::size_t encode_restart_record(const RestartRecord& r, std::uint8_t* buf, std
 
 // Decodes and checks n bytes against this boot and now (HAL clock). On kOk
 // `out` holds the record; otherwise `out` is unspecified.
-RecordStatus decode_restart_record(const std::uint8_t* buf, std::size_t n, const hal::BootId& boot,
-                                   hal::MonoNs now_ns, double max_age_s, RestartRecord& out);
+RecordStatus decode_restart_record(const std::uint8_t* buf, std::size_t n, const hal::BootId& boot, hal::MonoNs now_ns,
+                                   double max_age_s, RestartRecord& out);
 
 }  // namespace bins

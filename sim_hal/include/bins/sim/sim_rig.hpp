@@ -37,6 +37,7 @@ struct RigExtras {
   WarningSink* warnings = nullptr;
   FlagSource* flags = nullptr;
   hal::DiscreteIo* discretes = nullptr;
+  hal::RestartStore* restart = nullptr;
 };
 
 // Executive parameters of a sim run: the config's, lift-off at sim.pad_s.
