@@ -9,8 +9,8 @@ namespace bins {
 namespace {
 constexpr std::size_t kCrcAt = kRestartRecordBytes - 4;
 constexpr std::size_t kDoublesAt = 48;
-constexpr int kDoubles = 15;
-static_assert(kDoublesAt + 8 * kDoubles == kCrcAt, "layout of restart_record.hpp");
+constexpr std::size_t kDoubles = 15;
+static_assert(kDoublesAt + std::size_t{8} * kDoubles == kCrcAt, "layout of restart_record.hpp");
 
 void put(std::uint8_t* p, std::uint64_t v, int bytes) {
   for (int i = 0; i < bytes; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));

@@ -43,7 +43,8 @@ elseif(NOT CMAKE_CROSSCOMPILING AND NOT BINS_SANITIZE)
   find_program(BINS_CLANGXX clang++ REQUIRED)
   set(BINS_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzzer runs in the suite")
   set(BINS_SANITIZED_TESTS bins_core_test bins_config_test bins_estimation_test
-    bins_executive_test bins_phase_lock_test bins_tick_driver_test bins_protocol_test bins_visibility_test bins_visibility_flags_test
+    bins_executive_test bins_phase_lock_test bins_tick_driver_test bins_restart_test bins_restart_record_test
+    bins_file_restart_store_test bins_protocol_test bins_visibility_test bins_visibility_flags_test
     bins_posix_clock_test bins_rx_time_anchor_test bins_sd_notify_test bins_gpio_test
     bins_sim_test bins_sim_config_test bins_replay_test bins_bench_test bins_allan_test
     bins_fuzz_regressions)

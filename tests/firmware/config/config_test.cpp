@@ -196,6 +196,25 @@ TEST(Config, OutOfRangeNamesKeyValueAndRange) {
   EXPECT_NE(r.error.find("out of range"), std::string::npos) << r.error;
 }
 
+TEST(Config, RestartRecordKeys) {
+  Params p;
+  ASSERT_TRUE(load("[runtime]\nrestart_record_path = \"/run/x/r.rec\"\n[executive]\nrestart_max_age_s = 60.0\n", p).ok);
+  EXPECT_STREQ(p.runtime.restart_record_path.data(), "/run/x/r.rec");
+  EXPECT_EQ(p.executive.restart_max_age_s, 60.0);
+  ASSERT_TRUE(load("[runtime]\nrestart_record_path = \"\"\n", p).ok);
+  EXPECT_EQ(p.runtime.restart_record_path[0], '\0') << "empty: no record";
+  for (const char* bad : {"\"relative.rec\"", "\"/run/dir/\""}) {
+    const ConfigResult r = load(std::string("[runtime]\nrestart_record_path = ") + bad + "\n", p);
+    EXPECT_FALSE(r.ok) << bad;
+    EXPECT_NE(r.error.find("runtime.restart_record_path"), std::string::npos) << r.error;
+  }
+  const ConfigResult r = load("[runtime]\nrestart_record_path = \"/" + std::string(300, 'a') + "\"\n", p);
+  EXPECT_FALSE(r.ok) << "longer than " << protocol::kRestartPathMax;
+  const ConfigResult age = load("[executive]\nrestart_max_age_s = 0.5\n", p);
+  EXPECT_FALSE(age.ok);
+  EXPECT_NE(age.error.find("executive.restart_max_age_s"), std::string::npos) << age.error;
+}
+
 TEST(Config, ZeroWhereStrictlyPositiveIsRequired) {
   Params p;
   ConfigResult r = load("[filter.paper]\ninitial_variance_dps2 = 0\n", p);

@@ -39,7 +39,7 @@ std::array<std::uint8_t, kRestartRecordBytes> encoded(const RestartRecord& r) {
 // Re-seals bytes after an edit, so the check under test is not the CRC's.
 void reseal(std::array<std::uint8_t, kRestartRecordBytes>& b) {
   const std::uint32_t c = crc32_ieee(b.data(), kRestartRecordBytes - 4);
-  for (int i = 0; i < 4; ++i) b[kRestartRecordBytes - 4 + i] = static_cast<std::uint8_t>(c >> (8 * i));
+  for (std::size_t i = 0; i < 4; ++i) b[kRestartRecordBytes - 4 + i] = static_cast<std::uint8_t>(c >> (8 * i));
 }
 
 RecordStatus decode(const std::array<std::uint8_t, kRestartRecordBytes>& b, hal::MonoNs now = kNow) {

@@ -354,7 +354,9 @@ TEST(RestartRecordPath, RecordOfAnotherFilterIsIgnored) {
   pad.fly_to(5.0);
   pad.store.bytes()[40] = static_cast<std::uint8_t>(FilterKind::kPaper);
   const std::uint32_t c = crc32_ieee(pad.store.bytes(), kRestartRecordBytes - 4);
-  for (int i = 0; i < 4; ++i) pad.store.bytes()[kRestartRecordBytes - 4 + i] = static_cast<std::uint8_t>(c >> (8 * i));
+  for (std::size_t i = 0; i < 4; ++i) {
+    pad.store.bytes()[kRestartRecordBytes - 4 + i] = static_cast<std::uint8_t>(c >> (8 * i));
+  }
   expect_rejected(pad, RecordStatus::kBadField);
 }
 
