@@ -154,10 +154,13 @@ def check(a):
             for k in full) and all((b - a_) % 16 == 1 for a_, b in zip(cnt, cnt[1:])),
         'RateCounter = SigmaCounter = StatusCounter in every tick, +1 per tick (no tick lost while listening)')
     last = full[-1]['BinsCounters']['sig'] if full else {}
+    # bins-fw runs on after the client's last read (no sample comes then, so
+    # rejected and dropped cannot move, but a slip can: the host's).
     chk(last.get('RejectedSamples') == fw['rejected'] and last.get('DroppedFrames') == fw['rx_dropped'] and
-        last.get('Slips') == fw['slips'],
-        'BinsCounters read back agree with the final line (rejected %d, dropped %d, slips %d)' %
-        tuple(int(last.get(n, -1)) for n in ('RejectedSamples', 'DroppedFrames', 'Slips')))
+        0 <= last.get('Slips', -1) <= fw['slips'],
+        'BinsCounters read back agree with the final line (rejected %d = %d, dropped %d = %d, slips %d <= %d)' %
+        (int(last.get('RejectedSamples', -1)), fw['rejected'], int(last.get('DroppedFrames', -1)), fw['rx_dropped'],
+         int(last.get('Slips', -1)), fw['slips']))
 
     # Modes: ALIGN before the command, NAVIGATE after it until the client stopped.
     end = sent[-1]['t']
