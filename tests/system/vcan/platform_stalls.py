@@ -110,7 +110,9 @@ def stall_intervals(spikes, interval_s):
     out, prev_w = [], None
     for w, l in spikes:
         d = w - l
-        a = prev_w if prev_w is not None and prev_w >= d - interval_s else d
+        # Alone, the stall began somewhere in the probe's sleep before its
+        # deadline d (it cannot tell when): up to one interval unseen, taken.
+        a = prev_w if prev_w is not None and prev_w >= d - interval_s else d - interval_s
         out.append((min(a, d), w))
         prev_w = w
     return out
