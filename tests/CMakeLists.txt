@@ -49,7 +49,7 @@ endif()
 # Floating-point traps (FE_INVALID|FE_DIVBYZERO|FE_OVERFLOW) on in every test
 # binary that links bins_test_main.
 add_library(bins_test_main STATIC support/test_main.cpp)
-target_link_libraries(bins_test_main PUBLIC GTest::gtest GTest::gmock bins_warnings)
+target_link_libraries(bins_test_main PUBLIC GTest::gtest GTest::gmock Eigen3::Eigen bins_warnings)
 # support/*.hpp: shared fakes and the floating-point trap guard.
 target_include_directories(bins_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -71,6 +71,63 @@ if(BINS_BUILD_SIM)
   add_subdirectory(fuzz)
 endif()
 add_subdirectory(system)
+# One precompiled header for the test binaries: the system headers nearly
+# every test source parses (GoogleTest, Eigen, the standard library), built
+# once per tree by bins_test_main and reused by each gtest binary (1-2 s less
+# per test source at -O2; the suite builds four trees). Only test sources get
+# it: a target that compiles flight sources itself or has its own compile
+# options (the allocation test's -UNDEBUG, sanitizer exceptions) is left
+# without, and no firmware/, hal/ or sim_hal/ target is touched.
+# -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON builds without it.
+# In a cross tree the same test sources also compile at BINS_TEST_CXX_FLAGS
+# (-O1 instead of Release's -O3: about a quarter less compile time): the
+# flight libraries they link keep the tree's build type, as shipped, and the
+# flight binary itself runs on the emulated flight computer (tests/system).
+if(CMAKE_CROSSCOMPILING)
+  set(_test_opt -O1)
+else()
+  set(_test_opt "")
+endif()
+set(BINS_TEST_CXX_FLAGS "${_test_opt}" CACHE STRING
+  "Extra compile options of the test-only gtest binaries (empty: the build type's)")
+separate_arguments(_bins_test_flags UNIX_COMMAND "${BINS_TEST_CXX_FLAGS}")
+target_compile_options(bins_test_main PRIVATE ${_bins_test_flags})
+target_precompile_headers(bins_test_main PRIVATE
+  <gtest/gtest.h> <Eigen/Dense>
+  <algorithm> <array> <cmath> <cstdint> <cstdio> <cstdlib> <cstring>
+  <fstream> <random> <sstream> <string> <vector>)
+function(bins_test_targets dir out)
+  get_property(_t DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  get_property(_subs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(_s IN LISTS _subs)
+    bins_test_targets(${_s} _more)
+    list(APPEND _t ${_more})
+  endforeach()
+  set(${out} ${_t} PARENT_SCOPE)
+endfunction()
+bins_test_targets(${CMAKE_CURRENT_SOURCE_DIR} _bins_tests)
+foreach(_t IN LISTS _bins_tests)
+  get_target_property(_type ${_t} TYPE)
+  get_target_property(_libs ${_t} LINK_LIBRARIES)
+  get_target_property(_opts ${_t} COMPILE_OPTIONS)
+  get_target_property(_srcs ${_t} SOURCES)
+  get_target_property(_sdir ${_t} SOURCE_DIR)
+  if(NOT _type STREQUAL "EXECUTABLE" OR NOT "bins_test_main" IN_LIST _libs OR _opts)
+    continue()
+  endif()
+  set(_own TRUE)
+  foreach(_src IN LISTS _srcs)
+    get_filename_component(_abs ${_src} ABSOLUTE BASE_DIR ${_sdir})
+    if(NOT _src MATCHES "^\\$<" AND NOT _abs MATCHES "^${CMAKE_CURRENT_SOURCE_DIR}/")
+      set(_own FALSE)
+    endif()
+  endforeach()
+  if(_own)
+    target_precompile_headers(${_t} REUSE_FROM bins_test_main)
+    target_compile_options(${_t} PRIVATE ${_bins_test_flags})
+  endif()
+endforeach()
+
 # Lint (tests/lint): the host tree's sources and compile_commands.json; not
 # repeated in cross trees.
 if(NOT CMAKE_CROSSCOMPILING AND BINS_BUILD_LINUX_HAL)

@@ -17,8 +17,9 @@ if(NOT CMAKE_CROSSCOMPILING AND NOT BINS_SANITIZE)
 endif()
 
 # The acceptance matrix's hindsight oracle (oracle.hpp): bins-oracle, run by
-# tests/sim_hal/app/acceptance.py beside bins-sim on the same seeds.
-if(BINS_BUILD_SIM)
+# tests/sim_hal/app/acceptance.py beside bins-sim on the same seeds (host
+# only, like the matrix: a cross tree does not build what it never runs).
+if(BINS_BUILD_SIM AND NOT CMAKE_CROSSCOMPILING)
   add_library(bins_oracle STATIC oracle.cpp)
   target_include_directories(bins_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(bins_oracle PUBLIC bins_sim_mc bins_warnings)
