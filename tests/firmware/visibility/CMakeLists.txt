@@ -6,10 +6,12 @@ add_executable(bins_visibility_test
 target_link_libraries(bins_visibility_test PRIVATE bins_visibility bins_test_main bins_warnings)
 target_compile_definitions(bins_visibility_test PRIVATE
   BINS_SGP4_DATA_DIR="${BINS_SGP4_DATA_DIR}")
-if(CMAKE_CROSSCOMPILING)
-  # Under qemu-user the multi-day fast-vs-scan comparisons take minutes per
-  # case: a quarter of each span (> 6 h) there, full spans on the host.
-  set(BINS_CROSS_SPAN_SCALE 0.1 CACHE STRING "Fraction of the visibility test spans run under qemu-user")
+# Under qemu-user the multi-day fast-vs-scan comparisons take minutes per
+# case, and the sanitized tree runs them for memory errors and UB, not for
+# accuracy: a tenth of each span (> 6 h) there, full spans in the host tree.
+set(BINS_CROSS_SPAN_SCALE 0.1 CACHE STRING
+  "Fraction of the visibility test spans run under qemu-user and in the sanitized tree")
+if(CMAKE_CROSSCOMPILING OR BINS_SANITIZE)
   target_compile_definitions(bins_visibility_test PRIVATE BINS_TEST_SPAN_SCALE=${BINS_CROSS_SPAN_SCALE})
 endif()
 # Its schedule cases are the slowest under qemu-user: four shards in cross trees.
@@ -22,7 +24,7 @@ add_executable(bins_visibility_flags_test flag_source_test.cpp)
 target_link_libraries(bins_visibility_flags_test PRIVATE bins_visibility_config bins_test_main bins_tomlpp bins_warnings)
 # The replaced global operator new/delete pair (malloc/free) trips GCC 12.
 target_compile_options(bins_visibility_flags_test PRIVATE -Wno-mismatched-new-delete)
-if(CMAKE_CROSSCOMPILING)
+if(CMAKE_CROSSCOMPILING OR BINS_SANITIZE)
   target_compile_definitions(bins_visibility_flags_test PRIVATE BINS_TEST_SPAN_SCALE=${BINS_CROSS_SPAN_SCALE})
 endif()
 gtest_discover_tests(bins_visibility_flags_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
