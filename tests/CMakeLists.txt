@@ -91,6 +91,14 @@ endif()
 set(BINS_TEST_CXX_FLAGS "${_test_opt}" CACHE STRING
   "Extra compile options of the test-only gtest binaries (empty: the build type's)")
 separate_arguments(_bins_test_flags UNIX_COMMAND "${BINS_TEST_CXX_FLAGS}")
+# With the precompiled header GCC 12 reports libstdc++'s own string copies as
+# out of bounds (std::string(literal) + "/" + ..., depending on the literal's
+# length, i.e. on where the tree is checked out): its known -Warray-bounds /
+# -Wrestrict / -Wstringop-overflow false positives. They stay warnings in
+# these test-only sources; the flight code keeps every warning an error.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND _bins_test_flags -Wno-error=array-bounds -Wno-error=restrict -Wno-error=stringop-overflow)
+endif()
 target_compile_options(bins_test_main PRIVATE ${_bins_test_flags})
 target_precompile_headers(bins_test_main PRIVATE
   <gtest/gtest.h> <Eigen/Dense>
