@@ -6,7 +6,9 @@
 #
 # The session does what the unit must survive, in this order: a hung loop
 # (SIGSTOP: only systemd's watchdog can end it), two crashes (SIGSEGV,
-# SIGABRT: Restart=on-failure), a clean `systemctl stop` (no restart), then
+# SIGABRT: Restart=on-failure), a crash in flight (lift-off by CAN command,
+# SIGKILL 10 s later: the restarted process must resume from its restart
+# record), a clean `systemctl stop` (no restart), then
 # the real-time config without and with the RT drop-in. It records the
 # evidence for the host: phase marks (events.txt: name, CLOCK_REALTIME,
 # uptime, pid), `systemctl show` and /proc/<pid>/status|stat per phase, the
@@ -77,6 +79,15 @@ step "crash: SIGSEGV, Restart=on-failure"
 kill_and_wait segv SEGV 20
 step "crash: SIGABRT, Restart=on-failure"
 kill_and_wait abrt ABRT 20
+
+step "crash in flight: lift-off (CAN command), SIGKILL 10 s later, resumed from the restart record"
+# BinsCommand: code 1 (lift-off), key 0xB1, ~code, CRC-8/SAE-J1850 over data id 0x04 and bytes 0..2.
+# The fifth start of the unit in the session: StartLimitBurst=5 still allows it.
+mark liftoff "$(main_pid)"
+cansend can1 300#01B1FE05
+sleep 10
+cp /run/bins-fw/restart.rec $D/restart.rec 2>/dev/null || echo "NOTE: no /run/bins-fw/restart.rec"
+kill_and_wait flight KILL 20
 
 step "clean stop: systemctl stop, no restart"
 mark stop "$(main_pid)"

@@ -50,8 +50,8 @@ if(_fc_build)
       add_test(NAME hil.systemd.boot COMMAND bash -c
         "rm -rf '${_srun}' && '${_vm}/run-vm.sh' '${_simg}' '${_srun}' systemd")
       set_tests_properties(hil.systemd.boot PROPERTIES LABELS hil FIXTURES_SETUP hil_systemd
-        FIXTURES_REQUIRED hil_systemd_image TIMEOUT 300 RUN_SERIAL ON ENVIRONMENT BINS_VM_TIMEOUT_S=240)
-      foreach(topic watchdog crash stop identity journal startup)
+        FIXTURES_REQUIRED hil_systemd_image TIMEOUT 330 RUN_SERIAL ON ENVIRONMENT BINS_VM_TIMEOUT_S=270)
+      foreach(topic watchdog crash resume stop identity journal startup)
         add_test(NAME hil.systemd.${topic} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/systemd_hil_check.py
           ${_srun} --dbc ${PROJECT_SOURCE_DIR}/firmware/protocol/bins.dbc ${topic})
         set_tests_properties(hil.systemd.${topic} PROPERTIES LABELS hil FIXTURES_REQUIRED hil_systemd TIMEOUT 60)

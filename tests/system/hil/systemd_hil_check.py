@@ -6,7 +6,7 @@ decoded with the DBC), the unit's journal, `systemctl show` and
 /proc/<pid>/status|stat snapshots, the session's phase marks.
 
   systemd_hil_check.py RUN_DIR --dbc bins.dbc TOPIC
-  TOPIC: watchdog | crash | stop | identity | journal | startup
+  TOPIC: watchdog | crash | resume | stop | identity | journal | startup
 Exit 0 when every check of the topic passes; one PASS/FAIL line per check.
 Every topic writes RUN_DIR/systemd-report.md and systemd-metrics.txt (all
 figures of the run: start-up, outages, restart times).
@@ -33,6 +33,7 @@ START_LIMIT_S = 8.0    # process exec to its first valid estimate: sandbox set-u
 BOOT_LIMIT_S = 60.0    # QEMU start to the first valid estimate (measured 8.8-14 s quiet, 39 s oversubscribed)
 RESUME_TICKS = 10      # valid estimates that must follow each restart before the next phase
 ALIGN, NAVIGATE = 1, 2
+HEALTH_NOT_ALIGNED, HEALTH_RESTARTED = 10, 17  # firmware/include/bins/core/mode.hpp
 
 
 def load(run, dbc_path):
@@ -57,6 +58,7 @@ def load(run, dbc_path):
                 cur['valid_flag'] = d['EstimateValid@raw']
             else:
                 cur['mode'] = d['Mode@raw']
+                cur['health'] = d['Health@raw']
     for k in ticks:
         k['valid'] = (k.get('sigma_ok') and k.get('status_ok') and k.get('valid_flag') == 1
                       and k.get('mode') in (ALIGN, NAVIGATE))
@@ -145,7 +147,7 @@ class Run:
         self.first_valid_boot = first(ticks, lambda k: k['valid'] and k['t'] > t_boot)
         self.restarts = {}
         marks = sorted(e['t'] for e in ev.values())
-        for name in ('wd', 'segv', 'abrt'):
+        for name in ('wd', 'segv', 'abrt', 'flight'):
             if name not in ev or name + '.back' not in ev: continue
             tk, tx = ev[name]['t'], self.exec_t.get(name)
             # The frames before the new process's exec are the old process's
@@ -220,7 +222,8 @@ def write_report(run, d, fig, lims):
         'service_exec_to_ready_min_s': 'bins-fw.service exec to READY=1, every start of the run: shortest',
         'service_exec_to_ready_max_s': 'bins-fw.service exec to READY=1, every start of the run: longest',
     }
-    for n, what in (('wd', 'hung loop (SIGSTOP)'), ('segv', 'crash (SIGSEGV)'), ('abrt', 'crash (SIGABRT)')):
+    for n, what in (('wd', 'hung loop (SIGSTOP)'), ('segv', 'crash (SIGSEGV)'), ('abrt', 'crash (SIGABRT)'),
+                    ('flight', 'crash in flight (SIGKILL 10 s after lift-off)')):
         names.update({
             n + '_detect_s': what + ': signal to systemd\'s "Watchdog timeout"',
             n + '_kill_to_exec_s': what + ': signal to the restarted process\'s exec',
@@ -239,7 +242,7 @@ def write_report(run, d, fig, lims):
             o.write('| %s | %.3f |\n' % (names.get(k, k), v))
 
 
-PREV_SNAPSHOT = {'wd': 'boot', 'segv': 'wd', 'abrt': 'segv'}
+PREV_SNAPSHOT = {'wd': 'boot', 'segv': 'wd', 'abrt': 'segv', 'flight': 'abrt'}
 
 
 def check_restart(c, d, run, name, sig_re, result, bound, bound_what):
@@ -295,6 +298,37 @@ def topic_crash(c, d, run, lim):
                       'RestartSec %.1f + margin %.1f' % (rs, REACT_MARGIN_S))
 
 
+def topic_resume(c, d, run, lim):
+    """A crash in flight: the restarted bins-fw resumes NAVIGATE from its restart record, never ALIGN."""
+    ev, ticks = d['events'], d['ticks']
+    r = run.restarts.get('flight')
+    t_lo = ev['liftoff']['t'] if 'liftoff' in ev else None
+    flying = [k for k in ticks if t_lo is not None and r is not None and t_lo < k['t'] < r['kill']]
+    nav = sum(1 for k in flying if k['valid'] and k['mode'] == NAVIGATE)
+    c.check(nav >= RESUME_TICKS, 'flight: lift-off taken before the kill: %d valid NAVIGATE ticks in the %s s between'
+            % (nav, r and t_lo and '%.1f' % (r['kill'] - t_lo)))
+    check_restart(c, d, run, 'flight', '9/KILL', 'signal', lim['rs'] + REACT_MARGIN_S,
+                  'RestartSec %.1f + margin %.1f' % (lim['rs'], REACT_MARGIN_S))
+    if r is None: return
+    t_end = first(sorted(e['t'] for e in ev.values()), lambda t: t > ev['flight.back']['t']) or float('inf')
+    after = [k for k in ticks if (r['exec'] or r['kill']) < k['t'] < t_end]
+    fv = r['first_valid_after']
+    c.check(fv is not None and fv['mode'] == NAVIGATE,
+            'flight: the restarted process\'s first valid estimate is NAVIGATE (mode %s), %s s after its exec'
+            % (fv and fv['mode'], r['exec_to_valid'] and '%.3f' % r['exec_to_valid']))
+    c.check(after and all(k.get('mode') != ALIGN for k in after),
+            'flight: never ALIGN after the restart (%d ticks, modes %s)' % (len(after), sorted({k.get('mode') for k in after})))
+    valid = [k for k in after if k['valid']]
+    res = [k for k in valid if (k.get('health', 0) >> HEALTH_RESTARTED) & 1 and not (k.get('health', 0) >> HEALTH_NOT_ALIGNED) & 1]
+    c.check(valid and len(res) == len(valid),
+            'flight: health bit 17 restarted set, 10 not_aligned clear (resumed from the record) on %d of %d valid ticks'
+            % (len(res), len(valid)))
+    m = has_msg(d, r'resumed in flight from the restart record', pid=r['new_pid'])
+    c.check(m is not None, 'flight: journal: the restarted process says it resumed (%s)' % (m and m['MESSAGE']))
+    old = has_msg(d, r'restart record (not written|ignored|unreadable)', since=t_lo)
+    c.check(old is None, 'flight: journal: no restart-record failure (%s)' % (old and old['MESSAGE']))
+
+
 def topic_stop(c, d, run, lim):
     ev, ticks = d['events'], d['ticks']
     st = d['shows'].get('stop', {})
@@ -308,7 +342,7 @@ def topic_stop(c, d, run, lim):
     c.check(has_msg(d, r'Scheduled restart job', since=t0, until=t_next, unit_only=True) is None,
             'stop: journal: no restart scheduled after the stop')
     c.check(st.get('ActiveState') == 'inactive' and st.get('MainPID') == '0' and st.get('Result') == 'success'
-            and st.get('NRestarts') == d['shows']['abrt'].get('NRestarts'),
+            and st.get('NRestarts') == d['shows']['flight'].get('NRestarts'),
             'stop: %.1f s after: ActiveState=%s MainPID=%s Result=%s NRestarts=%s (as before the stop)'
             % (t_next - t1, st.get('ActiveState'), st.get('MainPID'), st.get('Result'), st.get('NRestarts')))
     quiet = [k for k in ticks if t1 + 0.05 < k['t'] < t_next]
@@ -368,8 +402,9 @@ def topic_journal(c, d, run, lim):
         i = e.get('INVOCATION_ID') or e.get('_SYSTEMD_INVOCATION_ID')
         if i and i not in inv:
             inv.append(i)
-    ends = {'wd': r"Failed with result 'watchdog'", 'segv': r'status=11/SEGV', 'abrt': r'status=6/ABRT'}
-    c.check(len(inv) == 6, 'journal: %d invocations of bins-fw.service (boot, 3 restarts, 2 real-time starts)' % len(inv))
+    ends = {'wd': r"Failed with result 'watchdog'", 'segv': r'status=11/SEGV', 'abrt': r'status=6/ABRT',
+            'flight': r'status=9/KILL'}
+    c.check(len(inv) == 7, 'journal: %d invocations of bins-fw.service (boot, 4 restarts, 2 real-time starts)' % len(inv))
     for n, i in enumerate(inv):
         es = [e for e in d['journal'] if i in (e.get('INVOCATION_ID'), e.get('_SYSTEMD_INVOCATION_ID'))]
         own = [e for e in es if e.get('_SYSTEMD_UNIT') == 'bins-fw.service']
@@ -408,7 +443,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('run')
     ap.add_argument('--dbc', required=True)
-    ap.add_argument('topic', choices=['watchdog', 'crash', 'stop', 'identity', 'journal', 'startup'])
+    ap.add_argument('topic', choices=['watchdog', 'crash', 'resume', 'stop', 'identity', 'journal', 'startup'])
     a = ap.parse_args()
     d = load(a.run, a.dbc)
     run = Run(d)
