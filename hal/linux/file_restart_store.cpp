@@ -5,19 +5,13 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <cstring>
 
 namespace bins::hal_linux {
 
 namespace {
-int hex_digit(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
-
 bool copy_path(std::array<char, FileRestartStore::kMaxPath>& dst, const char* a, const char* b) {
   const int n = std::snprintf(dst.data(), dst.size(), "%s%s", a, b);
   return n > 0 && static_cast<std::size_t>(n) < dst.size();
@@ -45,19 +39,19 @@ long read_file(const char* path, std::uint8_t* buf, std::size_t cap) {
 }  // namespace
 
 bool parse_boot_id(const char* text, std::size_t n, hal::BootId& out) {
-  std::size_t k = 0, i = 0;
-  for (; i < n && k < 2 * out.size(); ++i) {
+  // 8-4-4-4-12 hex digits, as the kernel writes /proc/sys/kernel/random/boot_id.
+  constexpr std::size_t kLen = 36;
+  if (n < kLen) return false;
+  std::size_t i = 0;
+  for (auto& byte : out) {
     if (i == 8 || i == 13 || i == 18 || i == 23) {
       if (text[i] != '-') return false;
-      continue;
+      ++i;
     }
-    const int d = hex_digit(text[i]);
-    if (d < 0) return false;
-    auto& byte = out[k / 2];
-    byte = static_cast<std::uint8_t>(k % 2 == 0 ? d << 4 : byte | d);
-    ++k;
+    const auto [end, ec] = std::from_chars(text + i, text + i + 2, byte, 16);
+    if (ec != std::errc() || end != text + i + 2) return false;
+    i += 2;
   }
-  if (k != 2 * out.size() || i != 36) return false;
   for (; i < n; ++i) {
     if (text[i] != '\n' && text[i] != ' ' && text[i] != '\0') return false;
   }
