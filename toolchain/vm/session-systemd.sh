@@ -40,19 +40,36 @@ snapshot() {  # NAME: the unit's state and its main process's, for the host
   fi
   sed -n 's/^\(MainPID\|ActiveState\|NRestarts\|Result\)=/\1=/p' $D/$1.show | tr '\n' ' '; echo
 }
-# Blocks (in candump, not polling beside the restarting firmware) until the
-# firmware sends its next status frame, at most $1 s: after a kill, that is
-# the restarted process.
-next_frame() { [ -n "$(candump -n 1 -T $(($1 * 1000)) can1,212:7FF)" ]; }
-# Kill the main process with SIG, wait for its successor's first frame, let
-# it publish for a while, record. Without a successor after MAX_S, a stopped
-# process is continued so that the next phases still have a firmware.
+# Frames of the firmware (BinsStatus, 0x212) on can1: N of them within S
+# seconds. Blocks in candump: nothing polls beside the restarting firmware
+# on the VM's one emulated CPU.
+frames() { [ "$(candump -n "$1" -T $(($2 * 1000)) can1,212:7FF | wc -l)" -ge "$1" ]; }
+# Kill the main process with SIG, wait for its successor's first RESUME
+# frames, let it publish for a while, record. A frame seen while the unit
+# still names the old (or no) main process may be one of the old process's
+# still on the bus, so the wait goes on frame by frame until systemd names
+# a new main process (it starts one only once the old one is reaped).
+# Without a successor after MAX_S, a stopped process is continued so that
+# the next phases still have a firmware.
+RESUME=10
 kill_and_wait() {  # NAME SIG MAX_S
   old=$(main_pid)
   mark "$1" "$old"
   if [ "$old" = 0 ]; then echo "NOTE: $U has no main process"; mark "$1.back" 0; return; fi
   kill -"$2" "$old"
-  next_frame "$3" || { echo "NOTE: no firmware frame within $3 s"; kill -CONT "$old" 2>/dev/null; }
+  limit=$(( $(date +%s) + $3 ))
+  new=$old
+  while [ "$new" = "$old" ] || [ "$new" = 0 ]; do
+    left=$(( limit - $(date +%s) ))
+    if [ "$left" -le 0 ] || ! frames 1 "$left"; then
+      echo "NOTE: no frame of a successor of $old within $3 s"; kill -CONT "$old" 2>/dev/null; break
+    fi
+    new=$(main_pid)
+  done
+  if [ "$new" != "$old" ] && [ "$new" != 0 ]; then
+    frames $RESUME $(( limit - $(date +%s) + 1 )) ||
+      echo "NOTE: successor $new published fewer than $RESUME frames within $3 s"
+  fi
   mark "$1.back" "$(main_pid)"
   sleep 2
   snapshot "$1"
