@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <toml++/toml.h>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -28,7 +29,7 @@ TEST(Config, EveryShippedFirmwareConfigLoads) {
   for (const char* rel : {"firmware/config/default.toml", "firmware/config/sensor-paper2012.toml",
                           "toolchain/vm/etc/bins-hil.toml", "toolchain/vm/etc/bins-systemd.toml"}) {
     Params p;
-    const std::string path = std::string(BINS_SOURCE_DIR) + "/" + rel;
+    const std::string path = (std::filesystem::path(BINS_SOURCE_DIR) / rel).string();
     const ConfigResult r = load_config_file(path, p);
     EXPECT_TRUE(r.ok) << rel << ": " << r.error;
   }
