@@ -21,8 +21,10 @@ Checks (the same for the run and the control):
   <= 2 x cyclictest p50 + the path's system calls (PATH_US).
 With --control: the run made slower by fw_delay_shim.c (5 ms on every
 wake-up, 60 ms on every 60th) must fail those checks, and the slip judge
-(platform_stalls.py) must flag each injected 60 ms delay and explain every
-other slip by a platform stall (the stall probe beside the control run)."""
+(platform_stalls.py) must flag each injected 60 ms delay (but one whose tick
+met a platform stall long enough to hide it, reported as masked; at least 3
+unmasked) and explain every other slip by a platform stall (the stall probe
+beside the control run)."""
 import argparse
 import math
 import os
@@ -45,6 +47,8 @@ PATH_US = 5000
 # the HAL (p50 0.42 vs 0.19 ms seen on a quiet host, 0.33 vs 0.34 on a loaded
 # one) and still fails a loop that is a few ms slower on every tick.
 WAKE_US = 1000
+# The control's injected delay (latency_guest.sh: BINS_DELAY_SPIKE_MS=60).
+CONTROL_SPIKE_S = 0.060
 
 
 def cyclictest_hist(path):
@@ -140,11 +144,23 @@ def injected_flagged(out, dbc_path):
     injected = [e for e in slips if any(b - 0.005 <= e.t <= b + 0.05 for _, b in spikes)]
     for e in slips:
         print('INFO control %s%s' % ('(injected) ' if e in injected else '', e))
+    # A delay whose tick also met a platform stall of more than SPIKE - allow
+    # (60 - 35 = 25 ms) can be judged platform-caused: the judge subtracts the
+    # whole stall from the lateness and cannot see how much of it overlapped
+    # the firmware's own delay. Such a delay is reported as masked; every
+    # other one must be flagged, and at least 3 delays flagged in all.
+    masked_s = CONTROL_SPIKE_S - ps.SLIP_ALLOW_S
+    clear = [e for e in injected if e.covered_s <= masked_s]
+    masked = [e for e in injected if e.covered_s > masked_s]
     flagged = [e for e in injected if not e.ok]
+    missed = [e for e in clear if e.ok]
     other = [e for e in slips if e not in injected and not e.ok]
-    res.append((len(spikes) >= 3 and len(flagged) == len(spikes),
-                'control: the slip judge flags every injected 60 ms firmware delay (%d of %d; firmware-own lateness %s ms)' %
-                (len(flagged), len(spikes), ', '.join('%.0f' % (e.own_s * 1e3) for e in injected))))
+    res.append((len(spikes) >= 3 and len(injected) == len(spikes) and not missed and len(flagged) >= 3,
+                'control: the slip judge flags every injected 60 ms firmware delay not masked by a platform stall '
+                '> %.0f ms (%d of %d flagged, %d masked, %d unmasked missed; firmware-own lateness %s ms)' %
+                (masked_s * 1e3, len(flagged), len(spikes), len(masked), len(missed),
+                 ', '.join('%.0f%s' % (e.own_s * 1e3, ' (masked: %.0f ms stall)' % (e.covered_s * 1e3) if e in masked else '')
+                           for e in injected))))
     res.append((not other, 'control: every other slip explained by a platform stall (%d of %d unexplained)' %
                 (len(other), len(slips) - len(injected))))
     return res
