@@ -40,8 +40,13 @@ def load(run, dbc_path):
     dbc = parse_dbc(dbc_path)
     ids = {m['id']: m for m in dbc.values()}
     R, SG, ST = (dbc[n]['id'] for n in ('BinsRate', 'BinsSigma', 'BinsStatus'))
-    with gzip.open(os.path.join(run, 'bus.log.gz'), 'rt') as f, open(os.path.join(run, 'bus.log'), 'w') as o:
+    # bus.log (for a human) is replaced atomically: the topics run as parallel
+    # ctest tests, and one rewriting it in place truncated the file another
+    # was reading (a topic then judged from a partial log).
+    tmp = os.path.join(run, 'bus.log.%d' % os.getpid())
+    with gzip.open(os.path.join(run, 'bus.log.gz'), 'rt') as f, open(tmp, 'w') as o:
         o.write(f.read())
+    os.replace(tmp, os.path.join(run, 'bus.log'))
     ticks, cur = [], None
     for t, _, cid, data, ext in read_log(os.path.join(run, 'bus.log')):
         if ext:
