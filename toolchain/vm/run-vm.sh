@@ -4,7 +4,13 @@
 #   usage: run-vm.sh IMAGE_DIR OUT_DIR [SESSION]      SESSION: smoke (default) | hil | systemd
 # IMAGE_DIR/cmdline, when present (build-image.sh --systemd), replaces the
 # busybox image's kernel arguments.
-# env: BINS_VM_TIMEOUT_S (default 150), BINS_VM_APPEND (extra kernel args)
+# env: BINS_VM_TIMEOUT_S (default 150), BINS_VM_APPEND (extra kernel args),
+#      BINS_VM_NICE (default -10; 0 for none): QEMU's niceness where the caller
+#      may raise priority (root, CI). The suite boots the VM beside its builds;
+#      the emulated CPU is what the bench's cadence checks measure, so host
+#      compile jobs must not preempt it (measured beside two busy-loop cores:
+#      nice 0 p99 period 45.3 ms of a 46.3 ms limit and 2 missed ticks;
+#      nice -10 41.2 ms and none, as on a quiet host). Unprivileged: nice 0.
 # Exits 0 only when the session printed BINS-VM-DONE fails=0 and no FAIL:
 # line, within the timeout. Files the session exports land in OUT_DIR;
 # OUT_DIR/console.log holds the timestamped console.
@@ -21,10 +27,17 @@ command -v qemu-system-aarch64 >/dev/null || { echo "run-vm.sh: qemu-system-aarc
 
 APPEND="console=ttyAMA0 rdinit=/init quiet loglevel=4"
 if [ -e "$I/cmdline" ]; then APPEND=$(cat "$I/cmdline"); fi
+NICE=${BINS_VM_NICE:--10}; PRIO=()
+if [ "$NICE" != 0 ]; then
+  want=$(( $(nice) + NICE )); want=$(( want < -20 ? -20 : want > 19 ? 19 : want ))
+  if [ "$(nice -n "$NICE" nice 2>/dev/null)" = "$want" ]; then PRIO=(nice -n "$NICE")
+  else echo "HOST: nice $NICE not permitted: QEMU at the caller's priority" | tee -a "$LOG"; fi
+fi
+[ ${#PRIO[@]} = 0 ] || echo "HOST: QEMU at nice $NICE" | tee -a "$LOG"
 t0=$EPOCHREALTIME
 # Two kvaser_pci (sja1000) controllers on one QEMU CAN bus: can0 <-> can1.
 # -nic none: virt's default NIC wants a ROM we do not have.
-timeout --kill-after=5 "$TMO" qemu-system-aarch64 -M virt -cpu cortex-a57 -smp 1 -m 512M \
+"${PRIO[@]}" timeout --kill-after=5 "$TMO" qemu-system-aarch64 -M virt -cpu cortex-a57 -smp 1 -m 512M \
   -nographic -no-reboot -nic none -monitor "unix:$MON,server,nowait" \
   -object can-bus,id=canbus0 \
   -device kvaser_pci,canbus=canbus0 -device kvaser_pci,canbus=canbus0 \

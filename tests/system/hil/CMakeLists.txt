@@ -17,6 +17,13 @@ if(_fc_build)
     "Cache of the arm64 .debs and extracted kernel for the emulated flight computer")
   set(_vm ${PROJECT_SOURCE_DIR}/toolchain/vm)
   set(_img ${CMAKE_BINARY_DIR}/vm-image)
+  # The VM boots are not RUN_SERIAL: one at a time (RESOURCE_LOCK bins_vm),
+  # started as soon as their image exists (COST, the images' higher), beside
+  # the suite's builds.
+  # A session mostly waits on the 25 Hz loop (QEMU about 0.3 of a core), and
+  # run-vm.sh runs QEMU at nice -10 where permitted, so the build jobs beside
+  # it do not preempt the emulated CPU the bench's cadence checks measure.
+  set(_vm_boot_props RESOURCE_LOCK bins_vm COST 40000)
   find_program(QEMU_SYSTEM_AARCH64 qemu-system-aarch64)
   find_program(CPIO_PROGRAM cpio)
   if(NOT QEMU_SYSTEM_AARCH64 OR NOT CPIO_PROGRAM)
@@ -28,13 +35,13 @@ if(_fc_build)
     add_test(NAME hil.image COMMAND bash -c
       "'${_vm}/fetch.sh' '${BINS_VM_CACHE_DIR}' && '${_vm}/build-image.sh' '${_fc_build}' '${BINS_VM_CACHE_DIR}' '${_img}'")
     set_tests_properties(hil.image PROPERTIES LABELS hil FIXTURES_SETUP hil_image
-      FIXTURES_REQUIRED "${_fc_fixture}" RESOURCE_LOCK bins_vm_cache TIMEOUT 300)
+      FIXTURES_REQUIRED "${_fc_fixture}" RESOURCE_LOCK bins_vm_cache TIMEOUT 300 COST 45000)
     if(TARGET bins-fw AND TARGET bins-bench)
       # One boot: the platform checks, then bins-fw on can0 against bins-bench
       # on can1 (toolchain/vm/session-hil.sh); reports land in vm-run/hil.
       add_test(NAME hil.bench COMMAND ${_vm}/run-vm.sh ${_img} ${CMAKE_BINARY_DIR}/vm-run/hil hil)
       set_tests_properties(hil.bench PROPERTIES LABELS hil FIXTURES_REQUIRED hil_image TIMEOUT 300
-        RUN_SERIAL ON)
+        ${_vm_boot_props})
     endif()
     if(TARGET bins-fw AND TARGET bins-gyro-sim)
       # systemd as PID 1 (build-image.sh --systemd): one boot runs
@@ -46,11 +53,11 @@ if(_fc_build)
       add_test(NAME hil.systemd.image COMMAND bash -c
         "'${_vm}/fetch.sh' '${BINS_VM_CACHE_DIR}' && '${_vm}/build-image.sh' --systemd '${_fc_build}' '${BINS_VM_CACHE_DIR}' '${_simg}'")
       set_tests_properties(hil.systemd.image PROPERTIES LABELS hil FIXTURES_SETUP hil_systemd_image
-        FIXTURES_REQUIRED "${_fc_fixture}" RESOURCE_LOCK bins_vm_cache TIMEOUT 300)
+        FIXTURES_REQUIRED "${_fc_fixture}" RESOURCE_LOCK bins_vm_cache TIMEOUT 300 COST 45000)
       add_test(NAME hil.systemd.boot COMMAND bash -c
         "rm -rf '${_srun}' && '${_vm}/run-vm.sh' '${_simg}' '${_srun}' systemd")
       set_tests_properties(hil.systemd.boot PROPERTIES LABELS hil FIXTURES_SETUP hil_systemd
-        FIXTURES_REQUIRED hil_systemd_image TIMEOUT 330 RUN_SERIAL ON ENVIRONMENT BINS_VM_TIMEOUT_S=270)
+        FIXTURES_REQUIRED hil_systemd_image TIMEOUT 330 ENVIRONMENT BINS_VM_TIMEOUT_S=270 ${_vm_boot_props})
       foreach(topic watchdog crash resume stop identity journal startup)
         add_test(NAME hil.systemd.${topic} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/systemd_hil_check.py
           ${_srun} --dbc ${PROJECT_SOURCE_DIR}/firmware/protocol/bins.dbc ${topic})
@@ -61,7 +68,7 @@ if(_fc_build)
       # Until the firmware and the bench exist in the tree: the platform checks only.
       add_test(NAME hil.platform COMMAND ${_vm}/run-vm.sh ${_img} ${CMAKE_BINARY_DIR}/vm-run/platform smoke)
       set_tests_properties(hil.platform PROPERTIES LABELS hil FIXTURES_REQUIRED hil_image TIMEOUT 200
-        RUN_SERIAL ON)
+        ${_vm_boot_props})
     endif()
   endif()
 endif()
