@@ -46,8 +46,11 @@ if [ "$want_vm" = 1 ]; then pkgs+=("${vm_pkgs[@]}"); fi
 SUDO=; [ "$(id -u)" = 0 ] || SUDO=sudo
 
 if [ "$want_cross" = 1 ]; then
+  # Read whole, then matched: under pipefail, grep -q leaving early can fail
+  # the producer with SIGPIPE and report a present architecture as missing.
+  foreign=$(dpkg --print-foreign-architectures)
   for arch in arm64 armhf; do
-    if ! dpkg --print-foreign-architectures | grep -qx "$arch"; then
+    if ! grep -qx "$arch" <<<"$foreign"; then
       $SUDO dpkg --add-architecture "$arch"; need_update=1
     fi
   done
@@ -55,7 +58,7 @@ fi
 
 missing=()
 for p in "${pkgs[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+  if [[ "$(dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null)" != *"install ok installed"* ]]; then
     missing+=("$p")
   fi
 done
