@@ -5,12 +5,14 @@
 # IMAGE_DIR/cmdline, when present (build-image.sh --systemd), replaces the
 # busybox image's kernel arguments.
 # env: BINS_VM_TIMEOUT_S (default 150), BINS_VM_APPEND (extra kernel args),
-#      BINS_VM_NICE (default -10; 0 for none): QEMU's niceness where the caller
+#      BINS_VM_NICE (default -20; 0 for none): QEMU's niceness where the caller
 #      may raise priority (root, CI). The suite boots the VM beside its builds;
 #      the emulated CPU is what the bench's cadence checks measure, so host
-#      compile jobs must not preempt it (measured beside two busy-loop cores:
-#      nice 0 p99 period 45.3 ms of a 46.3 ms limit and 2 missed ticks;
-#      nice -10 41.2 ms and none, as on a quiet host). Unprivileged: nice 0.
+#      compile jobs must not preempt it. The bench's p99 tick period against
+#      its limit (40 ms + the in-guest floor's p99 + 5 ms): beside two
+#      busy-loop cores nice 0 45.3 of 46.3 ms, nice -10 41.2 of 45.3; beside a
+#      clang -j2 build nice -10 45.0 of 47.4, nice -20 43.4 of 46.9; in a
+#      suite run at nice -10 49.2 of 50.1. Unprivileged: the caller's.
 # Exits 0 only when the session printed BINS-VM-DONE fails=0 and no FAIL:
 # line, within the timeout. Files the session exports land in OUT_DIR;
 # OUT_DIR/console.log holds the timestamped console.
@@ -27,7 +29,7 @@ command -v qemu-system-aarch64 >/dev/null || { echo "run-vm.sh: qemu-system-aarc
 
 APPEND="console=ttyAMA0 rdinit=/init quiet loglevel=4"
 if [ -e "$I/cmdline" ]; then APPEND=$(cat "$I/cmdline"); fi
-NICE=${BINS_VM_NICE:--10}; PRIO=()
+NICE=${BINS_VM_NICE:--20}; PRIO=()
 if [ "$NICE" != 0 ]; then
   want=$(( $(nice) + NICE )); want=$(( want < -20 ? -20 : want > 19 ? 19 : want ))
   if [ "$(nice -n "$NICE" nice 2>/dev/null)" = "$want" ]; then PRIO=(nice -n "$NICE")

@@ -21,7 +21,7 @@ if(_fc_build)
   # started as soon as their image exists (COST, the images' higher), beside
   # the suite's builds.
   # A session mostly waits on the 25 Hz loop (QEMU about 0.3 of a core), and
-  # run-vm.sh runs QEMU at nice -10 where permitted, so the build jobs beside
+  # run-vm.sh runs QEMU at nice -20 where permitted, so the build jobs beside
   # it do not preempt the emulated CPU the bench's cadence checks measure.
   set(_vm_boot_props RESOURCE_LOCK bins_vm COST 40000)
   find_program(QEMU_SYSTEM_AARCH64 qemu-system-aarch64)
