@@ -57,6 +57,16 @@ set_tests_properties(cross.systemd_unit_verify PROPERTIES LABELS "unit;cross" TI
 #    Benchmark for the target) absent; the visibility cases over 10 % of their
 #    spans under qemu-user (BINS_CROSS_SPAN_SCALE; the host runs 100 %).
 if(NOT CMAKE_CROSSCOMPILING)
+  # The plain host build an integrator types first: `cmake -S . -B b
+  # -DCMAKE_BUILD_TYPE=Release` (the default generator, every option at its
+  # default, no -Werror) configures the whole project and builds the flight
+  # binary, which then runs. The whole tree would cost about 8 CPU-minutes
+  # (492 CPU-s measured, -j2); the flight binary and its libraries cost 66, and
+  # every other target already builds in the host tree with warnings as errors.
+  set(_plain ${CMAKE_BINARY_DIR}/plain-release)
+  add_test(NAME build.plain_release COMMAND sh -c
+    "rm -rf '${_plain}' && cmake -S '${PROJECT_SOURCE_DIR}' -B '${_plain}' -DCMAKE_BUILD_TYPE=Release >'${_plain}.configure.log' 2>&1 || { cat '${_plain}.configure.log'; exit 1; }; cmake --build '${_plain}' --target bins-fw && '${_plain}/bin/bins-fw' --help >/dev/null")
+  set_tests_properties(build.plain_release PROPERTIES LABELS "cross-build" TIMEOUT 600)
   foreach(triple IN LISTS BINS_CROSS_TARGETS)
     set(_dir ${CMAKE_BINARY_DIR}/cross/${triple})
     if(triple STREQUAL "aarch64-linux-gnu")
