@@ -17,13 +17,12 @@ if(_fc_build)
     "Cache of the arm64 .debs and extracted kernel for the emulated flight computer")
   set(_vm ${PROJECT_SOURCE_DIR}/toolchain/vm)
   set(_img ${CMAKE_BINARY_DIR}/vm-image)
-  # The VM boots are not RUN_SERIAL: one at a time (RESOURCE_LOCK bins_vm),
-  # started as soon as their image exists (COST, the images' higher), beside
-  # the suite's builds.
-  # A session mostly waits on the 25 Hz loop (QEMU about 0.3 of a core), and
-  # run-vm.sh runs QEMU at nice -20 where permitted, so the build jobs beside
-  # it do not preempt the emulated CPU the bench's cadence checks measure.
-  set(_vm_boot_props RESOURCE_LOCK bins_vm COST 40000)
+  # The VM boots run alone (RUN_SERIAL). Beside the suite's builds (QEMU at
+  # nice -20) they saved about 2 minutes and passed in two suite runs, but on
+  # a loaded machine hil.bench missed 8 ticks where its in-guest floor allowed
+  # 6: a 280 ms firmware gap at the lift-off edge that the floor probe saw
+  # only 102 ms of. Until that is explained they do not share the machine.
+  set(_vm_boot_props RUN_SERIAL ON RESOURCE_LOCK bins_vm)
   find_program(QEMU_SYSTEM_AARCH64 qemu-system-aarch64)
   find_program(CPIO_PROGRAM cpio)
   if(NOT QEMU_SYSTEM_AARCH64 OR NOT CPIO_PROGRAM)
