@@ -6,9 +6,9 @@
 # busybox image's kernel arguments.
 # env: BINS_VM_TIMEOUT_S (default 150), BINS_VM_APPEND (extra kernel args),
 #      BINS_VM_NICE (default -20; 0 for none): QEMU's niceness where the caller
-#      may raise priority (root, CI). The suite boots the VM beside its builds;
-#      the emulated CPU is what the bench's cadence checks measure, so host
-#      compile jobs must not preempt it. The bench's p99 tick period against
+#      may raise priority (root, CI). The emulated CPU is what the bench's
+#      cadence checks measure, so host work beside it (the suite's soak, or
+#      builds) must not preempt it. The bench's p99 tick period against
 #      its limit (40 ms + the in-guest floor's p99 + 5 ms): beside two
 #      busy-loop cores nice 0 45.3 of 46.3 ms, nice -10 41.2 of 45.3; beside a
 #      clang -j2 build nice -10 45.0 of 47.4, nice -20 43.4 of 46.9; in a

@@ -22,7 +22,6 @@ if(_fc_build)
   # a loaded machine hil.bench missed 8 ticks where its in-guest floor allowed
   # 6: a 280 ms firmware gap at the lift-off edge that the floor probe saw
   # only 102 ms of. Until that is explained they do not share the machine.
-  set(_vm_boot_props RUN_SERIAL ON RESOURCE_LOCK bins_vm)
   find_program(QEMU_SYSTEM_AARCH64 qemu-system-aarch64)
   find_program(CPIO_PROGRAM cpio)
   if(NOT QEMU_SYSTEM_AARCH64 OR NOT CPIO_PROGRAM)
@@ -34,13 +33,13 @@ if(_fc_build)
     add_test(NAME hil.image COMMAND bash -c
       "'${_vm}/fetch.sh' '${BINS_VM_CACHE_DIR}' && '${_vm}/build-image.sh' '${_fc_build}' '${BINS_VM_CACHE_DIR}' '${_img}'")
     set_tests_properties(hil.image PROPERTIES LABELS hil FIXTURES_SETUP hil_image
-      FIXTURES_REQUIRED "${_fc_fixture}" RESOURCE_LOCK bins_vm_cache TIMEOUT 300 COST 45000)
+      FIXTURES_REQUIRED "${_fc_fixture}" RESOURCE_LOCK bins_vm_cache TIMEOUT 300)
     if(TARGET bins-fw AND TARGET bins-bench)
       # One boot: the platform checks, then bins-fw on can0 against bins-bench
       # on can1 (toolchain/vm/session-hil.sh); reports land in vm-run/hil.
       add_test(NAME hil.bench COMMAND ${_vm}/run-vm.sh ${_img} ${CMAKE_BINARY_DIR}/vm-run/hil hil)
       set_tests_properties(hil.bench PROPERTIES LABELS hil FIXTURES_REQUIRED hil_image TIMEOUT 300
-        ${_vm_boot_props})
+        RUN_SERIAL ON)
     endif()
     if(TARGET bins-fw AND TARGET bins-gyro-sim)
       # systemd as PID 1 (build-image.sh --systemd): one boot runs
@@ -52,11 +51,11 @@ if(_fc_build)
       add_test(NAME hil.systemd.image COMMAND bash -c
         "'${_vm}/fetch.sh' '${BINS_VM_CACHE_DIR}' && '${_vm}/build-image.sh' --systemd '${_fc_build}' '${BINS_VM_CACHE_DIR}' '${_simg}'")
       set_tests_properties(hil.systemd.image PROPERTIES LABELS hil FIXTURES_SETUP hil_systemd_image
-        FIXTURES_REQUIRED "${_fc_fixture}" RESOURCE_LOCK bins_vm_cache TIMEOUT 300 COST 45000)
+        FIXTURES_REQUIRED "${_fc_fixture}" RESOURCE_LOCK bins_vm_cache TIMEOUT 300)
       add_test(NAME hil.systemd.boot COMMAND bash -c
         "rm -rf '${_srun}' && '${_vm}/run-vm.sh' '${_simg}' '${_srun}' systemd")
       set_tests_properties(hil.systemd.boot PROPERTIES LABELS hil FIXTURES_SETUP hil_systemd
-        FIXTURES_REQUIRED hil_systemd_image TIMEOUT 330 ENVIRONMENT BINS_VM_TIMEOUT_S=270 ${_vm_boot_props})
+        FIXTURES_REQUIRED hil_systemd_image TIMEOUT 330 RUN_SERIAL ON ENVIRONMENT BINS_VM_TIMEOUT_S=270)
       foreach(topic watchdog crash resume stop identity journal startup)
         add_test(NAME hil.systemd.${topic} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/systemd_hil_check.py
           ${_srun} --dbc ${PROJECT_SOURCE_DIR}/firmware/protocol/bins.dbc ${topic})
@@ -67,7 +66,7 @@ if(_fc_build)
       # Until the firmware and the bench exist in the tree: the platform checks only.
       add_test(NAME hil.platform COMMAND ${_vm}/run-vm.sh ${_img} ${CMAKE_BINARY_DIR}/vm-run/platform smoke)
       set_tests_properties(hil.platform PROPERTIES LABELS hil FIXTURES_REQUIRED hil_image TIMEOUT 200
-        ${_vm_boot_props})
+        RUN_SERIAL ON)
     endif()
   endif()
 endif()

@@ -61,8 +61,8 @@ set_tests_properties(vcan.fault_campaign PROPERTIES LABELS "vcan" TIMEOUT 300 RE
 # BINS_SOAK_S seconds (CI: 600) with faults sprinkled in, the stall probe beside it,
 # VmRSS / fds sampled from /proc. soak.start (highest COST: first) launches the
 # UML session in the background and returns, so it runs beside the rest of
-# the suite without holding one of its ctest slots for ten minutes; soak.vcan
-# waits for it and checks, ordered after
+# the suite without holding a ctest slot (a running non-serial test would hold
+# back every RUN_SERIAL one); soak.vcan waits for it and checks, ordered after
 # the longest tests. Its slips are judged against the platform stalls beside it.
 # 1 hour: bash tests/system/vcan/soak.sh build/host/bin /tmp/soak-1h . 3600.
 set(BINS_SOAK_S 600 CACHE STRING "soak length, s (ctest soak.vcan)")

@@ -233,9 +233,9 @@ def check_row(r, camp, d, dbc, probe):
     row.check(ok, 'estimate outage %d period(s) (spec %s samples lost)' % (outage, lost))
     if not ok:  # the evidence beside it, so a failed run is diagnosable from its log
         near = [g[0] - tf for g in gyro if -0.2 <= g[0] - tf <= 0.2]
-        row.lines.append('INFO %s: gyro frames at fault %+.3f s: %s' % (r['id'], 0, ' '.join('%+.3f' % x for x in near)))
+        row.lines.append('INFO %s: gyro frames at (s from the fault): %s' % (r['id'], ' '.join('%+.3f' % x for x in near)))
         for k in ticks:
-            if -0.25 <= k['t'] - tf <= 0.25 or after and abs(k['t'] - after[0]) < 0.1:
+            if -0.25 <= k['t'] - tf <= 0.25 or (after and abs(k['t'] - after[0]) < 0.1):
                 row.lines.append('INFO %s: tick at fault %+.3f s: valid %d, StatusCounter %d, Slips %d, Mode %s' % (
                     r['id'], k['t'] - tf, k['sigma']['EstimateValid'], k['status']['StatusCounter'],
                     k['counters']['Slips'], k['status']['Mode']))

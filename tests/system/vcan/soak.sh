@@ -6,8 +6,8 @@
 #   soak.sh --start BIN_DIR OUT_DIR SRC_DIR [DURATION_S]  run it in the background
 #   soak.sh --check BIN_DIR OUT_DIR SRC_DIR [DURATION_S]  wait for it, then check
 # The suite uses --start / --check (ctest soak.start, soak.vcan): the UML
-# session runs beside the rest of the suite without holding one of its ctest
-# slots for ten minutes.
+# session runs beside the rest of the suite without holding a ctest slot, so
+# the RUN_SERIAL tests are not held back for ten minutes.
 #   1 hour:  bash tests/system/vcan/soak.sh build/host/bin /tmp/soak-1h . 3600
 set -u
 mode=run
