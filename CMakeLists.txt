@@ -84,6 +84,7 @@ if(BINS_BUILD_TESTS_ENABLED)
 endif()
 
 add_subdirectory(firmware)
+add_subdirectory(firmware/app/cli)
 add_subdirectory(hal)
 # The programs' composition root: after the HAL backends it wires.
 if(BINS_BUILD_LINUX_HAL)

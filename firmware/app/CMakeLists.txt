@@ -6,7 +6,7 @@ target_link_libraries(bins_fw_app PUBLIC bins_fw_options PRIVATE bins_executive 
   bins_visibility bins_strict)
 
 add_executable(bins-fw bins_fw_main.cpp)
-target_link_libraries(bins-fw PRIVATE bins_fw_app bins_config bins_hal_linux_can bins_hal_linux_restart bins_sd_notify bins_cli11
+target_link_libraries(bins-fw PRIVATE bins_fw_app bins_config bins_hal_linux_can bins_hal_linux_restart bins_sd_notify bins_cli
   bins_warnings)
 if(TARGET bins_hal_linux_gpio)
   target_link_libraries(bins-fw PRIVATE bins_hal_linux_gpio)

@@ -4,7 +4,7 @@
 // bins-sitl's (sim_hal/app); this binary contains no simulation code.
 // SIGTERM/SIGINT end the loop (final counters line, exit 0); SIGHUP takes
 // updated TLE files (visibility).
-#include <CLI/CLI.hpp>
+#include "cli.hpp"
 
 #include <csignal>
 #include <cstdio>
@@ -87,7 +87,7 @@ hal_linux::SocketCanConfig socket_config(const Params& p) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App cli{"bins-fw: BINS angular-rate firmware (25 Hz loop, SocketCAN in/out)"};
+  bins::cli::App cli{"bins-fw: BINS angular-rate firmware (25 Hz loop, SocketCAN in/out)"};
   cli.footer(
       "Restart: at lift-off the firmware writes a checked restart record to runtime.restart_record_path\n"
       "(default /run/bins-fw/restart.rec; \"\" disables it). Started again in the same boot (watchdog restart,\n"
@@ -97,10 +97,10 @@ int main(int argc, char** argv) {
       "Details: firmware/executive/README.md, \"Restart\".");
   std::string config_path, iface;
   app::RunOptions opt;
-  cli.add_option("--config", config_path, "firmware TOML config")->required()->check(CLI::ExistingFile);
+  cli.add_option("--config", config_path, "firmware TOML config").required().existing_file();
   cli.add_option("--iface", iface, "SocketCAN interface (overrides can.interface)");
   cli.add_option("--once", opt.once, "run this many ticks, then exit");
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto rc = cli.parse(argc, argv)) return *rc;
 
   Params params;
   if (const ConfigResult r = load_config_file(config_path, params); !r.ok) {

@@ -5,7 +5,7 @@ add_library(bins_visibility STATIC
 target_link_libraries(bins_visibility PUBLIC bins_fw_options PRIVATE bins_fw_flight_path)
 
 add_executable(bins-visibility tools/bins_visibility.cpp tools/timeline_plot.cpp)
-target_link_libraries(bins-visibility PRIVATE bins_visibility bins_config bins_fw_options bins_cli11)
+target_link_libraries(bins-visibility PRIVATE bins_visibility bins_config bins_fw_options bins_cli)
 
 # Config section loader (init only). The lead links it into bins_config and
 # calls load_visibility_section() from load_module_sections().

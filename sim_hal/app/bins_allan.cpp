@@ -5,7 +5,6 @@
 // (sim_hal/README.md "Allan figures and model parameters"). Input: the CSV
 // bins-replay reads (t_s,gx_dps,gy_dps,gz_dps) or a candump -l log, decoded
 // by the same readers as bins-replay.
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include "cli.hpp"
 
 #include "bins/config/config_loader.hpp"
 #include "bins/sim/allan.hpp"
@@ -147,23 +147,21 @@ std::string plot_script(const fs::path& dir, const std::string& title, const all
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"bins-allan: Allan deviation of a static gyro log, N/B/K fit, plot and config keys"};
+  bins::cli::App app{"bins-allan: Allan deviation of a static gyro log, N/B/K fit, plot and config keys"};
   std::string input, format = "auto", config_path, out_dir = "out/allan";
   bool no_plot = false;
   allan::Options opt;
   app.add_option("input", input, "static log: CSV (t_s,gx_dps,gy_dps,gz_dps) or candump -l log")
-      ->required()
-      ->check(CLI::ExistingFile);
-  app.add_option("--format", format, "input format")->check(CLI::IsMember({"auto", "csv", "candump"}));
-  app.add_option("--config", config_path, "firmware TOML config ([can] ids of a candump log)")
-      ->check(CLI::ExistingFile);
+      .required()
+      .existing_file();
+  app.add_option("--format", format, "input format").one_of({"auto", "csv", "candump"});
+  app.add_option("--config", config_path, "firmware TOML config ([can] ids of a candump log)").existing_file();
   app.add_option("--out", out_dir, "output directory (allan.csv, allan.toml, allan.gp, allan.png)");
-  app.add_option("--bootstrap", opt.bootstrap, "bootstrap replicas for the uncertainty (0: none)")
-      ->check(CLI::Range(0, 1000));
+  app.add_option("--bootstrap", opt.bootstrap, "bootstrap replicas for the uncertainty (0: none)").range(0, 1000);
   app.add_option("--seed", opt.seed, "seed of the bootstrap");
-  app.add_option("--per-decade", opt.per_decade, "tau points per decade")->check(CLI::Range(2, 20));
+  app.add_option("--per-decade", opt.per_decade, "tau points per decade").range(2, 20);
   app.add_flag("--no-plot", no_plot, "do not run gnuplot");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = app.parse(argc, argv)) return *rc;
 
   Params params;
   if (!config_path.empty()) {

@@ -19,7 +19,6 @@
 //   one-shot prints "bins-gyro-sim: inject KIND sample=N seq=S unix_s=T" on
 //   stderr when it takes effect (T = CLOCK_REALTIME, the clock candump uses),
 //   and "bins-gyro-sim: first sample unix_s=T" before the first sample.
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -27,6 +26,7 @@
 #include <iostream>
 #include <random>
 #include <string>
+#include "cli.hpp"
 
 #include <linux/can.h>
 #include <linux/can/raw.h>
@@ -150,18 +150,18 @@ struct Stats {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"bins-gyro-sim: simulated rate gyro (paper error model) on a CAN interface"};
+  bins::cli::App app{"bins-gyro-sim: simulated rate gyro (paper error model) on a CAN interface"};
   std::string iface = "vcan0", profile = "paper2012", dynamics, truth_out, faults_spec, config_path;
   std::uint64_t seed = 1;
   double pad_s = NAN, duration_s = NAN;
   bool no_liftoff_command = false;
-  app.add_option("--iface", iface, "CAN interface")->capture_default_str();
-  app.add_option("--profile", profile, "truth profile")->check(CLI::IsMember({"paper2012"}))->capture_default_str();
-  app.add_option("--seed", seed, "seed of the error model and the faults")->capture_default_str();
+  app.add_option("--iface", iface, "CAN interface").show_default();
+  app.add_option("--profile", profile, "truth profile").one_of({"paper2012"}).show_default();
+  app.add_option("--seed", seed, "seed of the error model and the faults").show_default();
   app.add_option("--pad-s", pad_s, "seconds on the pad before lift-off (default: sim.pad_s, 60)");
   app.add_option("--duration-s", duration_s, "seconds in all (default: pad + program end)");
   app.add_option("--dynamics", dynamics, "truth vehicle motion (default: the config's sim.dynamics.model, paper)")
-      ->check(CLI::IsMember(std::vector<std::string>(kDynamicsModelNames.begin(), kDynamicsModelNames.end())));
+      .one_of(std::vector<std::string>(kDynamicsModelNames.begin(), kDynamicsModelNames.end()));
   app.add_option("--truth-out", truth_out,
                  "truth CSV, one row per sample sent: unix_time_s,flight_time_s,wx_dps,wy_dps,wz_dps (truth),"
                  "t_s (power-on time),mx_dps,my_dps,mz_dps (sensor model output, before faults and CAN "
@@ -170,9 +170,9 @@ int main(int argc, char** argv) {
       "--faults", faults_spec,
       "faults, e.g. crc:0.01,dlc:0.01,gap:0.01,dup:0.01,ooo:0.01,nan:0.01,sat:0.01,silence:20+1,flood:30+5@8000; "
       "one-shots at sample N: crc@N,ooo@N,silence@N+L (see the header)");
-  app.add_option("--config", config_path, "TOML config ([sim], [program], [can] ids)")->check(CLI::ExistingFile);
+  app.add_option("--config", config_path, "TOML config ([sim], [program], [can] ids)").existing_file();
   app.add_flag("--no-liftoff-command", no_liftoff_command, "do not send the lift-off command frame");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = app.parse(argc, argv)) return *rc;
 
   Params params;
   if (!config_path.empty()) {

@@ -7,13 +7,13 @@
 //  - CSV of samples (t_s,gx_dps,gy_dps,gz_dps), or a candump log without
 //    records: the samples on a fixed tick grid from the first sample
 //    (bins-sim's gyro.csv replays bins-sim's estimates bit for bit).
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include "cli.hpp"
 
 #include "bins/config/config_loader.hpp"
 #include "bins/executive/executive.hpp"
@@ -161,22 +161,22 @@ int replay_grid(const std::vector<hal::GyroSample>& samples, const Params& param
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"bins-replay: run a recording through the firmware's executive and filter"};
+  bins::cli::App app{"bins-replay: run a recording through the firmware's executive and filter"};
   std::string input, out_path = "-", config_path, filter, format = "auto", frames_path;
   double liftoff_s = NAN;
   app.add_option("input", input, "recorded samples: CSV (t_s,gx_dps,gy_dps,gz_dps) or a candump -l log of bins-fw")
-      ->required()
-      ->check(CLI::ExistingFile);
-  app.add_option("--format", format, "input format")->check(CLI::IsMember({"auto", "csv", "candump"}));
+      .required()
+      .existing_file();
+  app.add_option("--format", format, "input format").one_of({"auto", "csv", "candump"});
   app.add_option("--out", out_path, "output CSV (t_s,wx_dps,wy_dps,wz_dps,sx_dps,sy_dps,sz_dps,mode); - = stdout");
   app.add_option("--frames-out", frames_path, "exact replay: the replay's own frames as a candump -l log");
   app.add_option("--config", config_path, "firmware TOML config (the flight's: filter, executive, [can] ids)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--filter", filter, "override filter.kind")->check(CLI::IsMember({"paper", "flight"}));
+      .existing_file();
+  app.add_option("--filter", filter, "override filter.kind").one_of({"paper", "flight"});
   app.add_option(
       "--liftoff-s", liftoff_s,
       "override: lift-off at this input time, s (candump logs: Unix time; logged lift-off commands ignored)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = app.parse(argc, argv)) return *rc;
 
   Params params;
   if (!config_path.empty()) {

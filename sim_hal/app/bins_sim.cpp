@@ -1,7 +1,6 @@
 // bins-sim: the executive on the simulated HAL in virtual time, Monte-Carlo.
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
+#include "cli.hpp"
 
 #include "bins/config/config_loader.hpp"
 #include "bins/sim/alloc_hook.hpp"
@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 using namespace bins;
 
 int main(int argc, char** argv) {
-  CLI::App app{"bins-sim: run the BINS executive on the simulated HAL (virtual time, Monte-Carlo)"};
+  bins::cli::App app{"bins-sim: run the BINS executive on the simulated HAL (virtual time, Monte-Carlo)"};
   std::string profile = "paper2012", dynamics, filter = "", out_dir = "out/sim", config_path;
   std::uint32_t runs = 1;
   std::uint64_t seed = 1;
@@ -29,14 +29,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> dropouts;
   bool no_plot = false, quiet = false;
   app.add_option("--profile", profile, "truth profile (paper2012: Table 1 program, Table 2 gyro)")
-      ->check(CLI::IsMember({"paper2012"}));
+      .one_of({"paper2012"});
   app.add_option("--dynamics", dynamics,
                  "truth vehicle motion (default: the config's sim.dynamics.model, paper; sim_hal/README.md)")
-      ->check(CLI::IsMember(std::vector<std::string>(kDynamicsModelNames.begin(), kDynamicsModelNames.end())));
-  app.add_option("--filter", filter, "filter kind (default: the config's filter.kind)")
-      ->check(CLI::IsMember({"paper", "flight"}));
-  app.add_option("--runs", runs, "Monte-Carlo runs")->check(CLI::Range(1u, 100000u));
-  app.add_option_function<std::uint64_t>(
+      .one_of(std::vector<std::string>(kDynamicsModelNames.begin(), kDynamicsModelNames.end()));
+  app.add_option("--filter", filter, "filter kind (default: the config's filter.kind)").one_of({"paper", "flight"});
+  app.add_option("--runs", runs, "Monte-Carlo runs").range(1u, 100000u);
+  app.add_option_function(
       "--seed",
       [&](std::uint64_t s) {
         seed = s;
@@ -45,17 +44,17 @@ int main(int argc, char** argv) {
       "base seed (default: the config's sim.seed)");
   app.add_option("--out", out_dir, "output directory (summary.json, errors.csv, gyro.csv, truth.csv, errors.png)");
   app.add_option("--config", config_path, "TOML config (default: built-in defaults = firmware/config/default.toml)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--jobs", jobs, "worker threads")->check(CLI::Range(1u, 64u));
-  app.add_option("--outliers", outliers, "fraction of samples replaced by outliers")->check(CLI::Range(0.0, 1.0));
-  app.add_option("--outlier-dps", outlier_dps, "outlier value magnitude, deg/s")->check(CLI::Range(0.0, 300.0));
+      .existing_file();
+  app.add_option("--jobs", jobs, "worker threads").range(1u, 64u);
+  app.add_option("--outliers", outliers, "fraction of samples replaced by outliers").range(0.0, 1.0);
+  app.add_option("--outlier-dps", outlier_dps, "outlier value magnitude, deg/s").range(0.0, 300.0);
   app.add_option("--dropout", dropouts, "sensor silence START_S:LEN_S (power-on time), repeatable");
   bool true_cal = false;
   app.add_flag("--true-calibration", true_cal,
                "give each run's filters that run's true triad (I + H0): the paper's 'perfectly calibrated H'");
   app.add_flag("--no-plot", no_plot, "do not run gnuplot");
   app.add_flag("--quiet", quiet, "no table on stdout");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = app.parse(argc, argv)) return *rc;
 
   Params params;
   if (!config_path.empty()) {

@@ -4,7 +4,7 @@
 // machine without CAN. The sensor sends the sim model's samples (and the
 // lift-off command at the end of the pad, [sim] pad_s) at its own 25 Hz
 // schedule from start-up; the firmware phase-locks to it as to a real one.
-#include <CLI/CLI.hpp>
+#include "cli.hpp"
 
 #include <csignal>
 #include <iostream>
@@ -26,14 +26,14 @@ void on_reload(int) { g_reload = 1; }
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App cli{"bins-sitl: the BINS firmware on the in-memory CAN bus with a simulated gyro (real time)"};
+  bins::cli::App cli{"bins-sitl: the BINS firmware on the in-memory CAN bus with a simulated gyro (real time)"};
   std::string config_path;
   app::RunOptions opt;
   cli.add_option("--config", config_path, "firmware TOML config ([sim] configures the sensor)")
-      ->required()
-      ->check(CLI::ExistingFile);
+      .required()
+      .existing_file();
   cli.add_option("--once", opt.once, "run this many ticks, then exit");
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto rc = cli.parse(argc, argv)) return *rc;
 
   Params params;
   if (const ConfigResult r = load_config_file(config_path, params); !r.ok) {

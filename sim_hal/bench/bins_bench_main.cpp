@@ -4,7 +4,7 @@
 // Exit status of run: 0 every check passed, 1 a check failed, 2 the run could
 // not be made (bad arguments/config, interface missing, no firmware, ...);
 // report.json is written in every case where --out is writable.
-#include <CLI/CLI.hpp>
+#include "cli.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -34,42 +34,42 @@ std::string utc_now_iso() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"bins-bench: HIL bench runner for bins-fw over a CAN interface"};
+  bins::cli::App app{"bins-bench: HIL bench runner for bins-fw over a CAN interface"};
   app.require_subcommand(1);
 
-  auto* run = app.add_subcommand("run", "Play a scenario against the firmware and judge it");
+  auto& run = app.add_subcommand("run", "Play a scenario against the firmware and judge it");
   std::string iface = "can0", config_path, scenario_path, out_dir = "bench-out";
   int floor_n = 0;
   bool quiet = false;
-  run->add_option("--iface", iface, "CAN interface the firmware is on (bench side)")->required();
-  run->add_option("--config", config_path, "The firmware's TOML config (CAN ids, period, program, sim model)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  run->add_option("--scenario", scenario_path, "Bench scenario TOML")->required()->check(CLI::ExistingFile);
-  run->add_option("--out", out_dir, "Report directory (report.json, report.md, *.svg, ticks.csv)");
-  run->add_option("--floor-n", floor_n, "First measure this many platform clock_nanosleep wake-ups (timing floor)")
-      ->check(CLI::Range(0, 100000));
+  run.add_option("--iface", iface, "CAN interface the firmware is on (bench side)").required();
+  run.add_option("--config", config_path, "The firmware's TOML config (CAN ids, period, program, sim model)")
+      .required()
+      .existing_file();
+  run.add_option("--scenario", scenario_path, "Bench scenario TOML").required().existing_file();
+  run.add_option("--out", out_dir, "Report directory (report.json, report.md, *.svg, ticks.csv)");
+  run.add_option("--floor-n", floor_n, "First measure this many platform clock_nanosleep wake-ups (timing floor)")
+      .range(0, 100000);
   std::string floor_from;
-  run->add_option("--floor-from", floor_from,
-                  "Timing floor from a file holding a 'bins-bench jitter' line measured in the same boot")
-      ->check(CLI::ExistingFile);
+  run.add_option("--floor-from", floor_from,
+                 "Timing floor from a file holding a 'bins-bench jitter' line measured in the same boot")
+      .existing_file();
   bool floor_concurrent = false;
-  run->add_flag("--floor-concurrent", floor_concurrent,
-                "Measure the platform's clock_nanosleep lateness in a thread during the run and judge missed "
-                "ticks against it (same machine, same time: the emulated flight computer)");
-  run->add_flag("-q,--quiet", quiet, "No progress lines");
+  run.add_flag("--floor-concurrent", floor_concurrent,
+               "Measure the platform's clock_nanosleep lateness in a thread during the run and judge missed "
+               "ticks against it (same machine, same time: the emulated flight computer)");
+  run.add_flag("-q,--quiet", quiet, "No progress lines");
 
-  auto* jit = app.add_subcommand("jitter", "Measure the platform's clock_nanosleep lateness at the loop rate");
+  auto& jit = app.add_subcommand("jitter", "Measure the platform's clock_nanosleep lateness at the loop rate");
   int n = 250;
   double period_ms = 40.0;
   bool fifo = false;
-  jit->add_option("-n,--count", n, "Wake-ups to measure")->check(CLI::Range(10, 1000000));
-  jit->add_option("--period-ms", period_ms, "Period, ms")->check(CLI::Range(1.0, 1000.0));
-  jit->add_flag("--fifo", fifo, "SCHED_FIFO 80 + mlockall");
+  jit.add_option("-n,--count", n, "Wake-ups to measure").range(10, 1000000);
+  jit.add_option("--period-ms", period_ms, "Period, ms").range(1.0, 1000.0);
+  jit.add_flag("--fifo", fifo, "SCHED_FIFO 80 + mlockall");
 
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = app.parse(argc, argv)) return *rc;
 
-  if (*jit) {
+  if (jit.parsed()) {
     const auto s = bins::bench::measure_platform_jitter(n, static_cast<std::int64_t>(period_ms * 1e6), fifo);
     std::printf("JITTER %s n=%d period_ms=%.1f lateness_us min=%.0f median=%.0f p99=%.0f max=%.0f missed=%d\n",
                 fifo ? "SCHED_FIFO" : "SCHED_OTHER", s.n, period_ms, s.min_us, s.median_us, s.p99_us, s.max_us,

@@ -1,9 +1,9 @@
 // bins-visibility: AOS/LOS windows of TLE satellites over ground stations
 // (json, csv, a table, or a gnuplot timeline), and a Walker-delta TLE
 // generator. --config takes the TLE files, stations and flag mapping of a
-// firmware config. Host tool (allocates, uses exceptions via CLI11); the
+// firmware config. Host tool (allocates; CLI11 behind bins_cli); the
 // computation is the firmware's heap-free visibility module.
-#include <CLI/CLI.hpp>
+#include "cli.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -269,7 +269,7 @@ int write_png(const std::string& out, double t0, double t1, const std::vector<bv
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Ground-station visibility windows from TLEs (SGP4, WGS-72, TEME->ECEF by GMST82, UT1=UTC)"};
+  bins::cli::App app{"Ground-station visibility windows from TLEs (SGP4, WGS-72, TEME->ECEF by GMST82, UT1=UTC)"};
   app.require_subcommand(0, 1);
   std::vector<std::string> tles, stations;
   double mask = 0.0, duration_h = 0.0;
@@ -281,31 +281,29 @@ int main(int argc, char** argv) {
   app.add_option("--min-elevation", mask, "elevation mask of the --station stations, deg [-5, 89]");
   app.add_option("--start", start, "span start, ISO 8601 UTC, or 'now'");
   app.add_option("--duration-h", duration_h, "span length, hours (0, 744]");
-  app.add_option("--method", method, "fast|scan")->check(CLI::IsMember({"fast", "scan"}));
+  app.add_option("--method", method, "fast|scan").one_of({"fast", "scan"});
   app.add_option("--format", format, "json|csv|table|png (png: gnuplot timeline, needs --out)")
-      ->check(CLI::IsMember({"json", "csv", "table", "png"}));
+      .one_of({"json", "csv", "table", "png"});
   app.add_option("--out", out, "output file (default stdout)");
   app.add_option("--elevation", profile, "png: elevation profile of one pair, SATELLITE,STATION");
   bool stats = false, all_pairs = false;
   app.add_flag("--stats", stats, "print work counters to stderr");
   app.add_flag("--all-pairs", all_pairs, "with --config: every satellite x station, not only the mapped pairs");
 
-  auto* walker = app.add_subcommand("walker", "write a Walker-delta constellation as TLEs");
+  auto& walker = app.add_subcommand("walker", "write a Walker-delta constellation as TLEs");
   unsigned total = 0, planes = 0, phasing = 0;
   double alt = 0, inc = 0;
   std::string epoch, export_tle;
-  walker->add_option("--total", total, "T: number of satellites")->required();
-  walker->add_option("--planes", planes, "P: number of planes")->required();
-  walker->add_option("--phasing", phasing, "F: phasing factor [0, P-1]")->required();
-  walker->add_option("--altitude-km", alt, "circular altitude, km")->required();
-  walker->add_option("--inclination-deg", inc, "inclination, deg")->required();
-  walker->add_option("--epoch", epoch, "epoch, ISO 8601 UTC")->required();
-  walker->add_option("--export-tle", export_tle, "output TLE file")->required();
+  walker.add_option("--total", total, "T: number of satellites").required();
+  walker.add_option("--planes", planes, "P: number of planes").required();
+  walker.add_option("--phasing", phasing, "F: phasing factor [0, P-1]").required();
+  walker.add_option("--altitude-km", alt, "circular altitude, km").required();
+  walker.add_option("--inclination-deg", inc, "inclination, deg").required();
+  walker.add_option("--epoch", epoch, "epoch, ISO 8601 UTC").required();
+  walker.add_option("--export-tle", export_tle, "output TLE file").required();
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) { return app.exit(e); }
-  if (walker->parsed()) return run_walker(total, planes, phasing, alt, inc, epoch, export_tle);
+  if (const auto rc = app.parse(argc, argv)) return *rc;
+  if (walker.parsed()) return run_walker(total, planes, phasing, alt, inc, epoch, export_tle);
 
   Inputs in;
   std::string err;

@@ -1,9 +1,9 @@
 // bins-oracle: the acceptance matrix's hindsight oracle (oracle.hpp) for one
 // truth profile; JSON on stdout.
 //   bins-oracle --dynamics NAME [--config F] [--runs N] [--seed S] [--jobs J]
-#include <CLI/CLI.hpp>
 #include <iostream>
 #include <thread>
+#include "cli.hpp"
 
 #include "bins/config/config_loader.hpp"
 #include "bins/sim/text_util.hpp"
@@ -12,18 +12,18 @@
 using namespace bins;
 
 int main(int argc, char** argv) {
-  CLI::App app{"bins-oracle: the best hindsight-tuned linear Kalman filter of a family, per truth profile"};
+  bins::cli::App app{"bins-oracle: the best hindsight-tuned linear Kalman filter of a family, per truth profile"};
   std::string dynamics, config_path;
   std::uint32_t runs = 200;
   std::uint64_t seed = 1;
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   app.add_option("--dynamics", dynamics, "truth vehicle motion (bins-sim --dynamics)")
-      ->check(CLI::IsMember(std::vector<std::string>(kDynamicsModelNames.begin(), kDynamicsModelNames.end())));
-  app.add_option("--config", config_path, "TOML config (the sensor model and the programme)")->check(CLI::ExistingFile);
-  app.add_option("--runs", runs, "runs (the same seeds as bins-sim's)")->check(CLI::Range(1u, 100000u));
+      .one_of(std::vector<std::string>(kDynamicsModelNames.begin(), kDynamicsModelNames.end()));
+  app.add_option("--config", config_path, "TOML config (the sensor model and the programme)").existing_file();
+  app.add_option("--runs", runs, "runs (the same seeds as bins-sim's)").range(1u, 100000u);
   app.add_option("--seed", seed, "base seed");
-  app.add_option("--jobs", jobs, "worker threads")->check(CLI::Range(1u, 64u));
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--jobs", jobs, "worker threads").range(1u, 64u);
+  if (const auto rc = app.parse(argc, argv)) return *rc;
   Params p;
   if (!config_path.empty()) {
     const ConfigResult r = load_config_file(config_path, p);

@@ -33,5 +33,5 @@ endif()
 # Developer tool (no test runs it): the figures of sim_hal/README.md.
 if(NOT CMAKE_CROSSCOMPILING AND NOT BINS_SANITIZE)
   add_executable(bins-truth-stats truth_stats_main.cpp)
-  target_link_libraries(bins-truth-stats PRIVATE bins_sim_hal bins_cli11)
+  target_link_libraries(bins-truth-stats PRIVATE bins_sim_hal bins_cli)
 endif()

@@ -5,12 +5,12 @@
 // range of each profile's characteristic (drawn parameters and what the truth
 // shows); for the gyro preset, how far its in-run bias wanders.
 //   bins-truth-stats [--runs N] [--seed S] [--model NAME]
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
+#include "cli.hpp"
 
 #include "bins/sim/gyro_model.hpp"
 
@@ -266,14 +266,14 @@ void gyro_stats(std::uint32_t runs, std::uint64_t seed) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"bins-truth-stats: statistics of the sim's vehicle-motion models and gyro preset"};
+  bins::cli::App app{"bins-truth-stats: statistics of the sim's vehicle-motion models and gyro preset"};
   std::uint32_t runs = 100;
   std::uint64_t seed = 1;
   std::string only;
-  app.add_option("--runs", runs, "runs per model")->check(CLI::Range(1u, 100000u));
+  app.add_option("--runs", runs, "runs per model").range(1u, 100000u);
   app.add_option("--seed", seed, "seed");
   app.add_option("--model", only, "one model only");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = app.parse(argc, argv)) return *rc;
   std::printf("bins-truth-stats: %u runs per model, seed %llu, flight 0-1029 s at 25 Hz (paper program)\n", runs,
               static_cast<unsigned long long>(seed));
   std::printf(
