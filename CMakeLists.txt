@@ -31,9 +31,11 @@ find_package(PkgConfig REQUIRED)
 find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 
-add_library(bins_tomlpp INTERFACE)
-target_include_directories(bins_tomlpp SYSTEM INTERFACE ${TOMLPP_INCLUDE_DIR})
-target_compile_definitions(bins_tomlpp INTERFACE TOML_EXCEPTIONS=0 TOML_HEADER_ONLY=1)
+# toml++ compiled once (firmware/config/tomlpp.cpp); its users see declarations.
+add_library(bins_tomlpp STATIC firmware/config/tomlpp.cpp)
+target_include_directories(bins_tomlpp SYSTEM PUBLIC ${TOMLPP_INCLUDE_DIR})
+target_compile_definitions(bins_tomlpp PUBLIC TOML_EXCEPTIONS=0 TOML_HEADER_ONLY=0)
+target_compile_options(bins_tomlpp PRIVATE -fno-exceptions -fno-rtti)
 add_library(bins_cli11 INTERFACE)
 target_include_directories(bins_cli11 SYSTEM INTERFACE ${CLI11_INCLUDE_DIR})
 

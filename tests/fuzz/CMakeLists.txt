@@ -24,7 +24,7 @@ if(BINS_FUZZ)
   # debug assertions -- several reachable from malformed TOML in 3.3, e.g.
   # "[+a]" (upstream #301) and "S = [}" -- do not stop the fuzzer at known
   # upstream asserts; its UB (TOML_UNREACHABLE) is still caught by UBSan.
-  target_compile_definitions(bins_tomlpp INTERFACE NDEBUG)
+  target_compile_definitions(bins_tomlpp PUBLIC NDEBUG)
   set(_libs_can_frames bins_protocol)
   set(_libs_candump bins_candump)
   set(_libs_csv bins_sim_hal)
