@@ -222,17 +222,52 @@ def check_row(r, camp, d, dbc, probe):
     def valid_gyro(data): return ar.valid_gyro(dbc['GyroSample'], data)
     bad = ar.valid_from_bad_only(ticks, gyro, dbc['GyroSample'])
     row.check(bad == 0, 'no estimate marked valid from bad samples only (%d)' % bad)
-    # Estimate outage: periods between the last valid estimate before the
-    # fault and the first one after it (ticks that published nothing count:
-    # the interface may be down).
-    before = [k['t'] for k in ticks if k['t'] < tf and k['sigma']['EstimateValid'] == 1]
-    after = [k['t'] for k in ticks if k['t'] > tf and k['sigma']['EstimateValid'] == 1]
-    outage = round((after[0] - before[-1]) / camp['period_s']) - 1 if before and after else -1
+    # Estimate outage: tick slots between the last valid estimate before the
+    # fault and the first one after it. The outage begins at the first
+    # invalid tick from the fault on (a tick published after the fault time
+    # behind a platform stall may still carry pre-fault data). Slots are
+    # counted from the firmware's own counters, not from publish times, which
+    # a stall shifts: ticks run = StatusCounter difference (4 bits, the wrap
+    # resolved by the time between the two), plus the slots skipped (Slips).
+    # Slips there that the stall probe explains (checked above) are the
+    # platform's, and may cost a slot's estimate each: allowed on top of the
+    # spec. Rows losing ">=N" (the interface gone: nothing published) count
+    # by time.
     lost = r['lost']
-    ok = outage == lost if isinstance(lost, int) else outage >= int(lost[2:])
+    P = camp['period_s']
+    platform_slips = 0
+    if not isinstance(lost, int):
+        before = [k['t'] for k in ticks if k['t'] < tf and k['sigma']['EstimateValid'] == 1]
+        after = [k['t'] for k in ticks if k['t'] > tf and k['sigma']['EstimateValid'] == 1]
+        outage = round((after[0] - before[-1]) / P) - 1 if before and after else -1
+    else:
+        i0 = next((i for i, k in enumerate(ticks)
+                   if tf - P / 2 < k['t'] <= tf + P * (lost + 8) and k['sigma']['EstimateValid'] != 1), None)
+        valid = [i for i, k in enumerate(ticks) if k['sigma']['EstimateValid'] == 1]
+        ib = max((i for i in valid if i0 is not None and i < i0), default=None)
+        ia = min((i for i in valid if i0 is not None and i > i0), default=None)
+        before = [ticks[ib]['t']] if ib is not None else []
+        after = [ticks[ia]['t']] if ia is not None else []
+        if i0 is None:
+            outage = 0
+        elif ib is None or ia is None:
+            outage = -1
+        else:
+            kb, ka = ticks[ib], ticks[ia]
+            skipped = ka['counters']['Slips'] - kb['counters']['Slips']
+            dc = (ka['status']['StatusCounter'] - kb['status']['StatusCounter']) % 16
+            ran = dc + 16 * round(((ka['t'] - kb['t']) / P - skipped - dc) / 16)
+            outage = ran - 1 + skipped
+            if skipped and platform['slips'][1]: platform_slips = skipped
+    if isinstance(lost, int):
+        ok = lost <= outage <= lost + platform_slips
+    else:
+        ok = outage >= int(lost[2:])
+    if platform_slips:
+        lost = '%d (+ up to %d for the platform\'s slips in it)' % (lost, platform_slips)
     row.check(ok, 'estimate outage %d period(s) (spec %s samples lost)' % (outage, lost))
     if not ok:  # the evidence beside it, so a failed run is diagnosable from its log
-        near = [g[0] - tf for g in gyro if -0.2 <= g[0] - tf <= 0.2]
+        near = [g[0] - tf for g in gyro if -0.2 <= g[0] - tf <= (after[0] - tf if after else 0.2) + 0.05]
         row.lines.append('INFO %s: gyro frames at (s from the fault): %s' % (r['id'], ' '.join('%+.3f' % x for x in near)))
         for k in ticks:
             if -0.25 <= k['t'] - tf <= 0.25 or (after and abs(k['t'] - after[0]) < 0.1):
