@@ -169,11 +169,39 @@ def expected_publish(ticks, j, period_s=PERIOD_S, k_max=LOOKBACK):
     return best
 
 
+def expected_publish_first(ticks, n, period_s=PERIOD_S, k_max=LOOKBACK):
+    """The log's first tick carries n slips from before it (the loop's first
+    deadlines, missed behind a stall at start-up): when it would have been
+    published had it not slipped. Its slot on the grid of the ticks after it
+    (the earliest of t[k] - P * k over the next k_max ticks logged without a
+    gap or a slip), less the n skipped periods. None without such ticks."""
+    best = None
+    for k in range(1, min(len(ticks), k_max + 1)):
+        if not _consecutive(ticks, k) or _rise(ticks, k, 'Slips'): break
+        T = ticks[k]['t'] - period_s * k
+        best = T if best is None else min(best, T)
+    return None if best is None else best - n * period_s
+
+
 def judge(ticks, probe, name, period_s=PERIOD_S):
     """Events of BinsCounters `name` ('Slips' or 'Overruns'), each judged.
     ticks: [{'t': publish time (s, candump clock), 'counters': BinsCounters,
-    'status': BinsStatus}] in log order."""
+    'status': BinsStatus}] in log order. Counts already non-zero on the first
+    tick are events before it, judged like the others."""
     out = []
+    n0 = int(ticks[0]['counters'][name]) if ticks else 0
+    if n0 > 0:
+        t = ticks[0]['t']
+        T = expected_publish_first(ticks, n0, period_s) if name == 'Slips' else None
+        if T is not None:
+            out.append(Event(name, t, n0, t - T, probe.covered(T, t),
+                             'before the first logged tick: published %.1f ms after its slot' % ((t - T) * 1e3),
+                             SLIP_ALLOW_S))
+        else:
+            a = t - (n0 + 1) * period_s
+            out.append(Event(name, t, n0, n0 * period_s, probe.covered(a, t),
+                             'before the first logged tick; stall looked for over %.0f ms' % ((t - a) * 1e3),
+                             OTHER_ALLOW_S))
     for j in range(1, len(ticks)):
         n = _rise(ticks, j, name)
         if n <= 0: continue

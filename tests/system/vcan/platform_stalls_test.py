@@ -154,6 +154,20 @@ class SlipJudge(unittest.TestCase):
         self.assertGreaterEqual(len(ev), 2)
         self.assertTrue(all(e.ok for e in ev), [str(e) for e in ev])
 
+    def test_a_slip_before_the_first_logged_tick_is_judged_too(self):
+        # The loop's first deadline missed behind a start-up stall: the first
+        # tick in the log already counts the slip.
+        stalls = [(T0 + P - 0.001, T0 + P + 0.070)]
+        ticks = fly(stalls=stalls)
+        self.assertEqual(ticks[0]['counters']['Slips'], 1)
+        ev = verdicts(ticks, stalls)
+        self.assertEqual(sum(e.n for e in ev), 1)
+        self.assertTrue(all(e.ok for e in ev), [str(e) for e in ev])
+        # The same slip with no stall beside it: the firmware's.
+        ev = verdicts(fly(own={0: 0.070}), [])
+        self.assertEqual(sum(e.n for e in ev), 1)
+        self.assertFalse(ev[0].ok, str(ev[0]))
+
     def test_ticks_missing_from_the_log(self):
         d = T0 + 31 * P
         stalls = [(d - 0.001, d + 0.050)]
