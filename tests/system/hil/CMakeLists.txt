@@ -17,11 +17,17 @@ if(_fc_build)
     "Cache of the arm64 .debs and extracted kernel for the emulated flight computer")
   set(_vm ${PROJECT_SOURCE_DIR}/toolchain/vm)
   set(_img ${CMAKE_BINARY_DIR}/vm-image)
-  # The VM boots run alone (RUN_SERIAL). Beside the suite's builds (QEMU at
-  # nice -20) they saved about 2 minutes and passed in two suite runs, but on
-  # a loaded machine hil.bench missed 8 ticks where its in-guest floor allowed
-  # 6: a 280 ms firmware gap at the lift-off edge that the floor probe saw
-  # only 102 ms of. Until that is explained they do not share the machine.
+  # The VM sessions (the bench, systemd) boot side by side in one RUN_SERIAL
+  # test, hil.boot_sessions (boot_sessions.sh), one QEMU each: two mostly
+  # idle single-vCPU guests on two cores, with no other test beside them.
+  # Each session's verdict is its own test (session_verdict.sh). Beside the
+  # suite's builds (QEMU at nice -20) they saved about 2 minutes and passed in
+  # two suite runs, but on a loaded machine hil.bench missed 8 ticks where its
+  # in-guest floor allowed 6: a 280 ms firmware gap at the lift-off edge that
+  # the floor probe saw only 102 ms of. Until that is explained they do not
+  # share the machine with other tests.
+  set(_sessions "")        # IMAGE OUT SESSION TIMEOUT_S per session booted
+  set(_session_images "")
   find_program(QEMU_SYSTEM_AARCH64 qemu-system-aarch64)
   find_program(CPIO_PROGRAM cpio)
   if(NOT QEMU_SYSTEM_AARCH64 OR NOT CPIO_PROGRAM)
@@ -37,9 +43,11 @@ if(_fc_build)
     if(TARGET bins-fw AND TARGET bins-bench)
       # One boot: the platform checks, then bins-fw on can0 against bins-bench
       # on can1 (toolchain/vm/session-hil.sh); reports land in vm-run/hil.
-      add_test(NAME hil.bench COMMAND ${_vm}/run-vm.sh ${_img} ${CMAKE_BINARY_DIR}/vm-run/hil hil)
-      set_tests_properties(hil.bench PROPERTIES LABELS hil FIXTURES_REQUIRED hil_image TIMEOUT 300
-        RUN_SERIAL ON)
+      list(APPEND _sessions ${_img} ${CMAKE_BINARY_DIR}/vm-run/hil hil 150)
+      list(APPEND _session_images hil_image)
+      add_test(NAME hil.bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/session_verdict.sh
+        ${CMAKE_BINARY_DIR}/vm-run/hil)
+      set_tests_properties(hil.bench PROPERTIES LABELS hil FIXTURES_REQUIRED hil_sessions TIMEOUT 30)
     endif()
     if(TARGET bins-fw AND TARGET bins-gyro-sim)
       # systemd as PID 1 (build-image.sh --systemd): one boot runs
@@ -52,15 +60,21 @@ if(_fc_build)
         "'${_vm}/fetch.sh' '${BINS_VM_CACHE_DIR}' && '${_vm}/build-image.sh' --systemd '${_fc_build}' '${BINS_VM_CACHE_DIR}' '${_simg}'")
       set_tests_properties(hil.systemd.image PROPERTIES LABELS hil FIXTURES_SETUP hil_systemd_image
         FIXTURES_REQUIRED "${_fc_fixture}" RESOURCE_LOCK bins_vm_cache TIMEOUT 300)
-      add_test(NAME hil.systemd.boot COMMAND bash -c
-        "rm -rf '${_srun}' && '${_vm}/run-vm.sh' '${_simg}' '${_srun}' systemd")
+      list(APPEND _sessions ${_simg} ${_srun} systemd 270)
+      list(APPEND _session_images hil_systemd_image)
+      add_test(NAME hil.systemd.boot COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/session_verdict.sh ${_srun})
       set_tests_properties(hil.systemd.boot PROPERTIES LABELS hil FIXTURES_SETUP hil_systemd
-        FIXTURES_REQUIRED hil_systemd_image TIMEOUT 330 RUN_SERIAL ON ENVIRONMENT BINS_VM_TIMEOUT_S=270)
+        FIXTURES_REQUIRED hil_sessions TIMEOUT 30)
       foreach(topic watchdog crash resume stop identity journal startup)
         add_test(NAME hil.systemd.${topic} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/systemd_hil_check.py
           ${_srun} --dbc ${PROJECT_SOURCE_DIR}/firmware/protocol/bins.dbc ${topic})
         set_tests_properties(hil.systemd.${topic} PROPERTIES LABELS hil FIXTURES_REQUIRED hil_systemd TIMEOUT 60)
       endforeach()
+    endif()
+    if(_sessions)
+      add_test(NAME hil.boot_sessions COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/boot_sessions.sh ${_vm} ${_sessions})
+      set_tests_properties(hil.boot_sessions PROPERTIES LABELS hil FIXTURES_SETUP hil_sessions
+        FIXTURES_REQUIRED "${_session_images}" TIMEOUT 330 RUN_SERIAL ON)
     endif()
     if(NOT (TARGET bins-fw AND TARGET bins-bench))
       # Until the firmware and the bench exist in the tree: the platform checks only.
