@@ -10,3 +10,8 @@ set_tests_properties(app.bins_fw_bad_config_message PROPERTIES LABELS unit
 add_test(NAME app.bins_fw_has_no_sim_code COMMAND sh -c
   "n=$(nm -C '$<TARGET_FILE:bins-fw>' | grep -c 'bins::sim::'); echo \"bins::sim symbols in bins-fw: $n\"; test \"$n\" -eq 0")
 set_tests_properties(app.bins_fw_has_no_sim_code PROPERTIES LABELS unit)
+
+# The programs' command-line facade over CLI11 (firmware/app/cli).
+add_executable(bins_cli_test cli/cli_test.cpp)
+target_link_libraries(bins_cli_test PRIVATE bins_cli bins_test_main)
+gtest_discover_tests(bins_cli_test PROPERTIES LABELS unit)
