@@ -11,11 +11,13 @@ check fails.
                     [--md FILE] [--control CONTROL_DIR --control-ticks 300 --dbc bins.dbc]
 
 Checks (the same for the run and the control):
-  wake-up lateness and sample-to-publish p99 <= hard-ratio x cyclictest's
-  tail + 10 us, where the tail is cyclictest's quantile one binomial spread
-  (2.5 sigma of the count of wake-ups above p99) further out: the two sample
-  the same stalls at different phases, so their p99 ranks scatter by that
-  much even when both see exactly the same platform;
+  wake-up lateness p99 <= hard-ratio x cyclictest's tail + 10 us, where the
+  tail is cyclictest's quantile one binomial spread (2.5 sigma of the count
+  of wake-ups above p99) further out: the two sample the same stalls at
+  different phases, so their p99 ranks scatter by that much even when both
+  see exactly the same platform; sample-to-publish p99 the same plus the
+  path's system calls (PATH_US, as its median: a wake-up and then the path,
+  where cyclictest has the wake-up only);
   wake-up lateness p50 <= 2 x cyclictest p50 + 1 ms (the median: a loop
   that is slower on every tick, whatever the stalls); sample-to-publish p50
   <= 2 x cyclictest p50 + the path's system calls (PATH_US).
@@ -114,9 +116,10 @@ def judge(out, ticks, max_ratio, hard_ratio):
     for name, fw99, fw50 in (('wake-up lateness', wl99, wl50), ('sample-to-publish', sp99, sp50)):
         goals.append('GOAL %s %s: p99 %d us = %.2f x cyclictest p99 %d us (goal <= %.1f)' %
                      ('met' if fw99 <= max_ratio * ct[1] + 10 else 'NOT met', name, fw99, fw99 / floor, ct[1], max_ratio))
-        res.append((fw99 <= hard_ratio * ct[3] + 10, '%s p99 %d us <= %.1f x cyclictest p%.2f %d us (its p99 %d us one binomial spread out)' %
-                    (name, fw99, hard_ratio, 100 * qt, ct[3], ct[1])))
         extra = WAKE_US if name == 'wake-up lateness' else PATH_US
+        path = 0 if name == 'wake-up lateness' else PATH_US
+        res.append((fw99 <= hard_ratio * ct[3] + path + 10, '%s p99 %d us <= %.1f x cyclictest p%.2f %d us%s (its p99 %d us one binomial spread out)' %
+                    (name, fw99, hard_ratio, 100 * qt, ct[3], ' + the path %d us' % path if path else '', ct[1])))
         res.append((fw50 <= 2.0 * ct[0] + extra, '%s p50 %d us <= 2 x cyclictest p50 %d us + %d us' % (name, fw50, ct[0], extra)))
     info = 'firmware slips %s; bins 10 us (firmware) and 1 us (cyclictest)' % (slips.group(1) if slips else '?')
     return res, rows + [''] + goals + ['INFO ' + info], (wl50, ct[0])
