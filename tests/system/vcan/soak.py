@@ -115,9 +115,11 @@ def check(a):
             (f['bad_crc'], s['crc'], f['bad_dlc'], s['dlc']))
     c.check(f['sequence'] == s['dup'] + s['ooo'], 'rejected by sequence %d = duplicates %d + out of order %d' % (f['sequence'], s['dup'], s['ooo']))
     c.check(f['invalid'] == s['nan'] + s['sat'], 'rejected as invalid %d = NaN %d + saturated %d' % (f['invalid'], s['nan'], s['sat']))
-    lost = s['gap'] + s['silent'] + s['crc'] + s['dlc'] + s['ooo']
-    c.check(f['gaps'] == lost, 'sequence gaps %d = lost %d (gaps %d + silent %d + CRC %d + DLC %d + out of order %d)' %
-            (f['gaps'], lost, s['gap'], s['silent'], s['crc'], s['dlc'], s['ooo']))
+    # A frame the kernel dropped from the firmware's full socket queue
+    # (counted: rx_dropped) never reaches the sequence check either.
+    lost = s['gap'] + s['silent'] + s['crc'] + s['dlc'] + s['ooo'] + f['rx_dropped']
+    c.check(f['gaps'] == lost, 'sequence gaps %d = lost %d (gaps %d + silent %d + CRC %d + DLC %d + out of order %d'
+            ' + dropped %d)' % (f['gaps'], lost, s['gap'], s['silent'], s['crc'], s['dlc'], s['ooo'], f['rx_dropped']))
     c.check(f['gate'] <= 1, 'innovation-gate rejections %d (<= 1)' % f['gate'])
     last = ticks[-1]['counters'] if ticks else {}
     c.check(last.get('RejectedSamples') == f['rejected'] and last.get('DroppedFrames') == f['rx_dropped'],
