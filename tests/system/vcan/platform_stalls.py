@@ -189,33 +189,26 @@ def judge(ticks, probe, name, period_s=PERIOD_S):
     'status': BinsStatus}] in log order. Counts already non-zero on the first
     tick are events before it, judged like the others."""
     out = []
-    n0 = int(ticks[0]['counters'][name]) if ticks else 0
-    if n0 > 0:
-        t = ticks[0]['t']
-        T = expected_publish_first(ticks, n0, period_s) if name == 'Slips' else None
-        if T is not None:
-            out.append(Event(name, t, n0, t - T, probe.covered(T, t),
-                             'before the first logged tick: published %.1f ms after its slot' % ((t - T) * 1e3),
-                             SLIP_ALLOW_S))
-        else:
-            a = t - (n0 + 1) * period_s
-            out.append(Event(name, t, n0, n0 * period_s, probe.covered(a, t),
-                             'before the first logged tick; stall looked for over %.0f ms' % ((t - a) * 1e3),
-                             OTHER_ALLOW_S))
-    for j in range(1, len(ticks)):
-        n = _rise(ticks, j, name)
+    for j in range(len(ticks)):
+        # The first tick's counts were counted before the log began, from 0.
+        n = _rise(ticks, j, name) if j else int(ticks[0]['counters'][name])
         if n <= 0: continue
         t = ticks[j]['t']
-        T = expected_publish(ticks, j, period_s) if name == 'Slips' else None
+        T = None
+        if name == 'Slips':
+            T = expected_publish(ticks, j, period_s) if j else expected_publish_first(ticks, n, period_s)
         if T is not None:
-            out.append(Event(name, t, n, t - T, probe.covered(T, t), 'published %.1f ms after its slot' % ((t - T) * 1e3),
-                             SLIP_ALLOW_S))
+            out.append(Event(name, t, n, t - T, probe.covered(T, t), '%spublished %.1f ms after its slot' %
+                             ('' if j else 'before the first logged tick: ', (t - T) * 1e3), SLIP_ALLOW_S))
+            continue
+        if j == 0:
+            a, what = t - (n + 1) * period_s, 'before the first logged tick'
         else:
             i = j - 2 if name == 'Overruns' and j > 1 and _consecutive(ticks, j - 1) and _consecutive(ticks, j) else j - 1
             a = ticks[i]['t']
             what = 'cycle > %g ms' % (period_s * 1e3) if name == 'Overruns' else 'ticks missing from the log before it'
-            out.append(Event(name, t, n, n * period_s, probe.covered(a, t), '%s; stall looked for over %.0f ms' % (what, (t - a) * 1e3),
-                             OTHER_ALLOW_S))
+        out.append(Event(name, t, n, n * period_s, probe.covered(a, t), '%s; stall looked for over %.0f ms' % (what, (t - a) * 1e3),
+                         OTHER_ALLOW_S))
     return out
 
 
