@@ -240,14 +240,14 @@ def check_row(r, camp, d, dbc, probe):
         before = [k['t'] for k in ticks if k['t'] < tf and k['sigma']['EstimateValid'] == 1]
         after = [k['t'] for k in ticks if k['t'] > tf and k['sigma']['EstimateValid'] == 1]
         outage = round((after[0] - before[-1]) / P) - 1 if before and after else -1
+        t_after = after[0] if after else None
     else:
         i0 = next((i for i, k in enumerate(ticks)
                    if tf - P / 2 < k['t'] <= tf + P * (lost + 8) and k['sigma']['EstimateValid'] != 1), None)
         valid = [i for i, k in enumerate(ticks) if k['sigma']['EstimateValid'] == 1]
         ib = max((i for i in valid if i0 is not None and i < i0), default=None)
         ia = min((i for i in valid if i0 is not None and i > i0), default=None)
-        before = [ticks[ib]['t']] if ib is not None else []
-        after = [ticks[ia]['t']] if ia is not None else []
+        t_after = ticks[ia]['t'] if ia is not None else None
         if i0 is None:
             outage = 0
         elif ib is None or ia is None:
@@ -259,18 +259,14 @@ def check_row(r, camp, d, dbc, probe):
             ran = dc + 16 * round(((ka['t'] - kb['t']) / P - skipped - dc) / 16)
             outage = ran - 1 + skipped
             if skipped and platform['slips'][1]: platform_slips = skipped
-    if isinstance(lost, int):
-        ok = lost <= outage <= lost + platform_slips
-    else:
-        ok = outage >= int(lost[2:])
-    if platform_slips:
-        lost = '%d (+ up to %d for the platform\'s slips in it)' % (lost, platform_slips)
-    row.check(ok, 'estimate outage %d period(s) (spec %s samples lost)' % (outage, lost))
+    ok = lost <= outage <= lost + platform_slips if isinstance(lost, int) else outage >= int(lost[2:])
+    spec = '%d (+ up to %d for the platform\'s slips in it)' % (lost, platform_slips) if platform_slips else lost
+    row.check(ok, 'estimate outage %d period(s) (spec %s samples lost)' % (outage, spec))
     if not ok:  # the evidence beside it, so a failed run is diagnosable from its log
-        near = [g[0] - tf for g in gyro if -0.2 <= g[0] - tf <= (after[0] - tf if after else 0.2) + 0.05]
+        near = [g[0] - tf for g in gyro if -0.2 <= g[0] - tf <= (t_after - tf if t_after is not None else 0.2) + 0.05]
         row.lines.append('INFO %s: gyro frames at (s from the fault): %s' % (r['id'], ' '.join('%+.3f' % x for x in near)))
         for k in ticks:
-            if -0.25 <= k['t'] - tf <= 0.25 or (after and abs(k['t'] - after[0]) < 0.1):
+            if -0.25 <= k['t'] - tf <= 0.25 or (t_after is not None and abs(k['t'] - t_after) < 0.1):
                 row.lines.append('INFO %s: tick at fault %+.3f s: valid %d, StatusCounter %d, Slips %d, Mode %s' % (
                     r['id'], k['t'] - tf, k['sigma']['EstimateValid'], k['status']['StatusCounter'],
                     k['counters']['Slips'], k['status']['Mode']))
