@@ -3,16 +3,22 @@ target_link_libraries(bins_executive_test PRIVATE bins_executive bins_sim_hal bi
 gtest_discover_tests(bins_executive_test DISCOVERY_MODE PRE_TEST)
 
 # No heap after init (alloc_test.cpp): bins_alloc_test links the flight
-# libraries as shipped (this build type, NDEBUG) under the malloc interposer;
-# bins_alloc_eigen_test rebuilds their sources at the same optimisation
-# without NDEBUG so Eigen's EIGEN_RUNTIME_NO_MALLOC assertion is live too.
+# libraries as shipped (this build type, NDEBUG) under the malloc interposer,
+# in every gcc tree; bins_alloc_eigen_test (host tree only) rebuilds their
+# sources at the same optimisation without NDEBUG so Eigen's
+# EIGEN_RUNTIME_NO_MALLOC assertion is live too. Not in the cross trees: every
+# allocation Eigen makes goes through malloc, which bins_alloc_test's
+# interposer counts there too; under qemu-user the rebuild (about a CPU-minute)
+# ran without its Eigen negative control, a death test left out because
+# qemu-user 7.2 crashed in forked children.
 if(NOT BINS_SANITIZE)
   set(_alloc_libs bins_executive bins_estimation bins_filter_bank bins_protocol bins_sim_hal bins_sim_can
     bins_sim_rig bins_visibility)
   add_executable(bins_alloc_test alloc_test.cpp $<TARGET_OBJECTS:bins_alloc_hook>)
   target_link_libraries(bins_alloc_test PRIVATE ${_alloc_libs} bins_test_main)
   gtest_discover_tests(bins_alloc_test DISCOVERY_MODE PRE_TEST)
-
+endif()
+if(NOT BINS_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
   set(_alloc_src)
   foreach(lib ${_alloc_libs})
     get_target_property(_s ${lib} SOURCES)
@@ -26,14 +32,7 @@ if(NOT BINS_SANITIZE)
   target_compile_definitions(bins_alloc_eigen_test PRIVATE BINS_ALLOC_EIGEN_LIVE=1)
   target_compile_options(bins_alloc_eigen_test PRIVATE -UNDEBUG)
   target_link_libraries(bins_alloc_eigen_test PRIVATE bins_fw_options bins_test_main)
-  if(CMAKE_CROSSCOMPILING)
-    # The Eigen negative control is a death test (fork); qemu-user 7.2 here
-    # crashes in forked/threaded children, so it runs on the host build only.
-    gtest_discover_tests(bins_alloc_eigen_test DISCOVERY_MODE PRE_TEST
-      TEST_FILTER "-NoHeapAfterInitControl.EigenRuntimeNoMallocAsserts")
-  else()
-    gtest_discover_tests(bins_alloc_eigen_test DISCOVERY_MODE PRE_TEST)
-  endif()
+  gtest_discover_tests(bins_alloc_eigen_test DISCOVERY_MODE PRE_TEST)
 endif()
 
 add_executable(bins_phase_lock_test phase_lock_test.cpp)

@@ -8,8 +8,9 @@
 // Two builds of this file: bins_alloc_test links the flight libraries exactly
 // as shipped (build type's optimisation, NDEBUG); bins_alloc_eigen_test
 // recompiles them at the same optimisation without NDEBUG so Eigen's
-// assertion is live (BINS_ALLOC_EIGEN_LIVE). The negative controls prove that
-// each net does catch an allocation.
+// assertion is live (BINS_ALLOC_EIGEN_LIVE; host tree only, CMakeLists.txt
+// says why). The negative controls prove that each net does catch an
+// allocation.
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <Eigen/Dense>
