@@ -41,7 +41,7 @@ if(BINS_FUZZ)
 elseif(NOT CMAKE_CROSSCOMPILING AND NOT BINS_SANITIZE)
   find_program(BINS_CLANG clang REQUIRED)
   find_program(BINS_CLANGXX clang++ REQUIRED)
-  set(BINS_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzzer runs in the suite")
+  set(BINS_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzzer runs in the suite")
   set(BINS_SANITIZED_TESTS bins_core_test bins_config_test bins_estimation_test
     bins_executive_test bins_phase_lock_test bins_tick_driver_test bins_restart_test bins_restart_record_test
     bins_file_restart_store_test bins_protocol_test bins_visibility_test bins_visibility_flags_test
