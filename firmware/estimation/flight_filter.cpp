@@ -440,11 +440,20 @@ void FlightFilter::apply_event(int stage) {
   applied_nominal_ = nominal;
   Vec3 var;
   for (int i = 0; i < 3; ++i) var[i] = sq(params_.stage_step_sigma_dps + params_.stage_step_fraction * std::abs(d[i]));
+  // The quiet model takes the step exactly (the vehicle follows the
+  // programme); the manoeuvre models carry its doubt. The doubt alone would
+  // not survive the next mixing while they are unlikely, so a share of the
+  // quiet probability moves to the turn model and the data decide.
+  const V moved_share = splat(params_.stage_step_turn_probability);
   for (int h = 0; h < 2; ++h) {
+    FlightModels& m = m_[h];
     for (int j = 0; j < M; ++j) {
-      m_[h].xw[j] += lanes(d, h);
-      m_[h].pww[j] += lanes(var, h);
+      m.xw[j] += lanes(d, h);
+      if (j != kModelQuiet) m.pww[j] += lanes(var, h);
     }
+    const V moved = m.mu[kModelQuiet] * moved_share;
+    m.mu[kModelQuiet] -= moved;
+    m.mu[kModelTurn] += moved;
   }
   if (var.maxCoeff() > 0.0) {
     reopened_ = true;

@@ -94,6 +94,32 @@ TEST(FlightFilter, FollowsTheProgrammeAndItsStepsWithoutLag) {
   EXPECT_LT((r.f.rate_dps() - r.truth).cwiseAbs().maxCoeff(), 0.02);
 }
 
+// At a programme event the quiet model takes the step exactly and a share of
+// its probability goes to the turn model, which carries the step's doubt; the
+// data then decide. Without the share the doubt would sit in models that
+// weigh 1e-12 and be mixed away.
+TEST(FlightFilter, AtAProgrammeEventTheDataDecideWhetherTheVehicleFollowedTheStep) {
+  for (const double share : {0.2, 0.0}) {
+    FlightFilterParams p;
+    p.stage_step_turn_probability = share;
+    Rig r(p);
+    double turn_after_liftoff = -1.0;
+    for (int k = 1; k <= tick_at(20.0); ++k) {
+      ASSERT_EQ(r.step(k), StepResult::kAccepted);
+      if (turn_after_liftoff < 0.0 && k * kT - kPad >= 0.0) turn_after_liftoff = r.f.model_probabilities(2)[kModelTurn];
+    }
+    if (share > 0.0) {
+      EXPECT_GT(turn_after_liftoff, 0.5 * share) << "the share moved at lift-off";
+    } else {
+      EXPECT_LT(turn_after_liftoff, 1e-3) << "nothing moved";
+    }
+    // The vehicle followed the programme: the quiet model is back, the
+    // estimate on it.
+    EXPECT_GT(r.f.model_probabilities(2)[kModelQuiet], 0.9) << share;
+    EXPECT_LT((r.f.rate_dps() - r.truth).cwiseAbs().maxCoeff(), 0.035) << share;
+  }
+}
+
 TEST(FlightFilter, ARealDeviationFromTheProgrammeIsFollowedWithAnHonestSigma) {
   // 0.15 deg/s off the programme on z from t = 30 s: within a few seconds the
   // estimate follows the truth, and its sigma covers the error.
@@ -306,10 +332,11 @@ TEST(FlightFilter, EveryRangeInTheParameterTableIsEnforced) {
 
 // The packed, per-lane arithmetic against a plain dense Kalman filter: with
 // every stay probability 1 the models never mix, and the published rate is
-// the quiet model's (the others weigh 1e-12), so pad and flight must match the
-// textbook KF on [w, b] with the same models: the pad (w known, bias random
-// walk), the lift-off step, then rate random walk q and the Gauss-Markov bias
-// about its lift-off value, updates in the dense Joseph form.
+// the quiet model's (the others weigh 1e-12, and no probability moves at
+// the lift-off event), so pad and flight must match the textbook KF on [w, b]
+// with the same models: the pad (w known, bias random walk), the lift-off step
+// taken exactly (the quiet model's), then rate random walk q and the
+// Gauss-Markov bias about its lift-off value, updates in the dense Joseph form.
 TEST(FlightFilter, UpdateAgreesWithTheDenseJosephFormula) {
   FlightFilterParams p;
   p.quiet_stay_probability = 1.0;
@@ -317,8 +344,9 @@ TEST(FlightFilter, UpdateAgreesWithTheDenseJosephFormula) {
   p.kick_stay_probability = 1.0;
   p.scale_factor_sigma = 0.0;
   p.misalignment_sigma_rad = 0.0;
-  p.stage_step_sigma_dps = 0.01;
+  p.stage_step_sigma_dps = 0.01;  // the manoeuvre models' doubt: not in the quiet model
   p.stage_step_fraction = 0.0;
+  p.stage_step_turn_probability = 0.0;
   p.quiet_rate_noise_dps2 = 1e-6;  // large enough that the rate moves
   p.manoeuvre_unmodelled_sigma_dps = 0.0;
   Rig r(p);
@@ -344,7 +372,6 @@ TEST(FlightFilter, UpdateAgreesWithTheDenseJosephFormula) {
       flight = true;
       bref = x[1];
       x[0] += r.program.nominal_rate_dps(0.0)[axis];
-      P(0, 0) += p.stage_step_sigma_dps * p.stage_step_sigma_dps;
     }
     if (flight) {
       x[1] = bref + phi * (x[1] - bref);

@@ -204,13 +204,14 @@ TEST_P(RestartInFlight, ResumesFromTheRecordWithinTicksAndFliesAsIfUninterrupted
       res.early_nees);
   // The resumed filter has the bias of lift-off (the record) and re-learns
   // the rate from its samples. What it lacks is what the uninterrupted
-  // filter learnt about the bias in flight: on the paper truth, which flies
-  // the programme exactly, trusting the programme refines the bias at every
-  // event (measured: 1.48 x the uninterrupted RMS to the end); on the
-  // realistic profiles the programme says less (gravity-turn 1.14 x,
-  // combined 0.99 x). NEES in the acceptance band [1.5, 6], also while the
-  // rate settles.
-  EXPECT_LE(res.rms, (dyn == DynamicsModel::kPaper ? 1.55 : 1.20) * ref.rms);
+  // filter learnt about the bias in flight by trusting the programme while
+  // the data agreed: on the paper truth, which flies the programme exactly,
+  // that is much of its accuracy (measured: resumed 0.0305 deg/s RMS, 1.85 x
+  // the uninterrupted 0.0165; 1.48 x while every model took each programme
+  // step with its doubt); on the realistic profiles the programme says less
+  // (gravity-turn 1.17 x, combined 0.99 x). NEES in the acceptance band
+  // [1.5, 6], also while the rate settles.
+  EXPECT_LE(res.rms, (dyn == DynamicsModel::kPaper ? 2.0 : 1.20) * ref.rms);
   EXPECT_GE(res.nees, 1.5);
   EXPECT_LE(res.nees, 6.0);
   EXPECT_LE(res.early_nees, 6.0) << "no overconfident transient while the rate settles";

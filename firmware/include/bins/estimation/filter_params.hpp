@@ -60,18 +60,24 @@ struct FlightFilterParams {
   double misalignment_sigma_rad = 0.25 * 3.14159265358979323846 / 180.0;  // residual misalignment (consider)
   // Vehicle: rate random walk per sample and stay probability of each model
   double quiet_rate_noise_dps2 = 1e-12;  // follows the programme
-  // Turn walk and quiet stay measured with tests/sim_hal/app/acceptance.py (200
-  // runs): a turn walk of 3e-4 left gravity-turn z overconfident (NEES 2.08 > 2),
-  // a quiet stay of 0.99995 inflated sigma on quiet flight (paper gyro: settled
-  // NEES 2.56, below the chi-square band).
+  // Turn walk, quiet stay and the share moved at events measured with
+  // tests/sim_hal/app/acceptance.py (200 runs): a turn walk of 3e-4 left
+  // gravity-turn z overconfident (NEES 2.08 > 2); with 0.05 moved, a quiet stay
+  // of 0.99999 put the paper gyro's settled NEES at 4.1 (above the chi-square
+  // band), 0.99995 at 2.39 (below), and any stay left paper truth with the
+  // realistic gyro below it (2.55-2.58); 0.2 moved and a stay of 0.999975:
+  // 3.08 and 2.82, inside.
   double turn_rate_noise_dps2 = 1.5e-4;      // gravity turn, slow programme deviations
   double kick_rate_noise_dps2 = 3e-3;        // pitch-over, roll programme, oscillations, tip-offs
-  double quiet_stay_probability = 0.999965;  // a manoeuvre onset about every 1,100 s per axis
+  double quiet_stay_probability = 0.999975;  // a manoeuvre onset about every 1,600 s per axis
   double turn_stay_probability = 0.995;
   double kick_stay_probability = 0.99;
-  double stage_step_sigma_dps = 0.03;  // programme event: 1-sigma added to every axis' rate
-  double stage_step_fraction = 0.2;    // ... plus this fraction of |nominal step| per axis
-  double manoeuvre_probability = 0.5;  // manoeuvre() when P(not quiet) exceeds this on an axis
+  // Programme event: the quiet model takes the nominal step exactly; the turn
+  // and kick models' rate gets this 1-sigma on every axis ...
+  double stage_step_sigma_dps = 0.03;
+  double stage_step_fraction = 0.2;          // ... plus this fraction of |nominal step| per axis,
+  double stage_step_turn_probability = 0.2;  // and this share of P(quiet) moves to the turn model
+  double manoeuvre_probability = 0.5;        // manoeuvre() when P(not quiet) exceeds this on an axis
   // Motion faster than any model follows at 25 Hz (bending modes, slosh):
   // 1-sigma added to the published rate's, weighted by P(not quiet).
   double manoeuvre_unmodelled_sigma_dps = 0.05;
@@ -108,9 +114,11 @@ inline constexpr NumberSpec<FlightFilterParams> kFlightFilterNumbers[] = {
     {"turn_stay_probability", &FlightFilterParams::turn_stay_probability, 0.5, 1.0, "1: per sample"},
     {"kick_stay_probability", &FlightFilterParams::kick_stay_probability, 0.5, 1.0, "1: per sample"},
     {"stage_step_sigma_dps", &FlightFilterParams::stage_step_sigma_dps, 0.0, 100.0,
-     "deg/s: rate 1-sigma added at each programme event"},
+     "deg/s: rate 1-sigma added to the manoeuvre models at each programme event"},
     {"stage_step_fraction", &FlightFilterParams::stage_step_fraction, 0.0, 10.0,
      "1: plus this fraction of |nominal step|"},
+    {"stage_step_turn_probability", &FlightFilterParams::stage_step_turn_probability, 0.0, 0.5,
+     "1: share of P(quiet) moved to the turn model at each programme event"},
     {"manoeuvre_probability", &FlightFilterParams::manoeuvre_probability, 0.0, 1.0,
      "1: manoeuvre flag threshold on P(not quiet)"},
     {"manoeuvre_unmodelled_sigma_dps", &FlightFilterParams::manoeuvre_unmodelled_sigma_dps, 0.0, 1.0,

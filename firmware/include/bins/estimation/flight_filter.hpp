@@ -14,9 +14,13 @@
 //           (bias_rw_dps_per_sqrt_s). In flight b is the lift-off estimate plus
 //           a first-order Gauss-Markov wander (bias_gm_sigma_dps, bias_gm_tau_s):
 //           bounded, so a slow vehicle turn is not taken for bias.
-//   vehicle the nominal programme is a known input (its steps are applied at
-//           each programme event, with stage_step_sigma_dps + fraction x |step|
-//           of uncertainty); the deviation from it is a random walk whose
+//   vehicle the nominal programme is a known input, its steps applied at
+//           each programme event: exactly in the quiet model, with
+//           stage_step_sigma_dps + fraction x |step| of uncertainty in the
+//           others, and stage_step_turn_probability of P(quiet) moved to the
+//           turn model (so the data decide whether the vehicle followed the
+//           step; doubt in an unlikely model alone would not survive the next
+//           mixing). The deviation from the programme is a random walk whose
 //           variance per sample depends on the model (FlightModel): quiet
 //           (follows the programme), turn (slow manoeuvres), kick (fast ones:
 //           pitch-over, roll programme, oscillations, tip-offs; a step beyond
