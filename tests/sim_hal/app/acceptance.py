@@ -72,10 +72,11 @@ deviation(("paper-gyro", "p99"), 0.025,
           "paper truth with the paper's gyro (sensor-paper2012.toml): settled p99 0.021-0.022 per stage, not "
           "<= 0.020 (0.022-0.033 while every model took each programme step with its doubt). What is left is "
           "the manoeuvre models' answer to noise that looks like motion, the price of following the real "
-          "vehicle: a stickier quiet model (stay 0.99999) meets 0.020 on every stage and puts the settled NEES "
-          "at 4.1-4.2, above the chi-square band; a smaller share of P(quiet) moved at each event (0.05) "
+          "vehicle. With 0.05 of P(quiet) moved at each event instead of 0.2, a quiet stay of 0.99999 meets "
+          "0.020 on every stage and puts the settled NEES at 4.1, above the chi-square band; one of 0.99998 "
           "meets it on two stages and leaves sigma conservative on paper truth with the realistic gyro (NEES "
-          "2.58, below the band). Checked: <= 0.025 with NEES inside the chi-square band")
+          "2.58, below the band) (tests/sim_hal/app/event_tuning.sh). Checked: <= 0.025 with NEES inside the "
+          "chi-square band")
 deviation(("dispersed", "nees-band"), (1.5, 6.0),
           "dispersed truth stages up to 3 s away from the programme's times (staging jitter): the settled NEES "
           "is about 3.6, above the 95 % band of the mean (about 3.3 at 200 runs) though honest; checked: inside "

@@ -60,13 +60,13 @@ struct FlightFilterParams {
   double misalignment_sigma_rad = 0.25 * 3.14159265358979323846 / 180.0;  // residual misalignment (consider)
   // Vehicle: rate random walk per sample and stay probability of each model
   double quiet_rate_noise_dps2 = 1e-12;  // follows the programme
-  // Turn walk, quiet stay and the share moved at events measured with
-  // tests/sim_hal/app/acceptance.py (200 runs): a turn walk of 3e-4 left
-  // gravity-turn z overconfident (NEES 2.08 > 2); with 0.05 moved, a quiet stay
-  // of 0.99999 put the paper gyro's settled NEES at 4.1 (above the chi-square
-  // band), 0.99995 at 2.39 (below), and any stay left paper truth with the
-  // realistic gyro below it (2.55-2.58); 0.2 moved and a stay of 0.999975:
-  // 3.08 and 2.82, inside.
+  // Turn walk measured with tests/sim_hal/app/acceptance.py (200 runs): 3e-4
+  // left gravity-turn z overconfident (NEES 2.08 > 2). Quiet stay and the share
+  // moved at events with tests/sim_hal/app/event_tuning.sh: with 0.05 moved, a
+  // quiet stay of 0.99999 put the paper gyro's settled NEES at 4.1 (above the
+  // chi-square band), 0.99995 at 2.39 (below), and stays from 0.99995 to
+  // 0.99999 left paper truth with the realistic gyro below it (2.55-2.58);
+  // 0.2 moved and a stay of 0.999975: 3.08 and 2.82, inside.
   double turn_rate_noise_dps2 = 1.5e-4;      // gravity turn, slow programme deviations
   double kick_rate_noise_dps2 = 3e-3;        // pitch-over, roll programme, oscillations, tip-offs
   double quiet_stay_probability = 0.999975;  // a manoeuvre onset about every 1,600 s per axis
