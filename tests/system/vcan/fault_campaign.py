@@ -286,9 +286,13 @@ def check_row(r, camp, d, dbc, probe):
             t_from = events[r['recover_from']] if 'recover_from' in r else \
                 next((t for t, dd in gyro if t > tf and valid_gyro(dd)), None)
             rec = ticks[i1]['t'] - t_from if i1 is not None and t_from is not None else None
-            row.check(rec is not None and rec <= r['recover_s'],
-                      'NAVIGATE again %s s after %s (spec <= %.2f s)' %
-                      ('%.3f' % rec if rec is not None else 'never', r.get('recover_from', 'data returned'), r['recover_s']))
+            # The recovery is the firmware's time: what the stall probe saw
+            # stalled in it (the whole guest stopped) is the platform's.
+            stalled = probe.covered(t_from, t_from + rec) if rec is not None else 0.0
+            row.check(rec is not None and rec - stalled <= r['recover_s'],
+                      'NAVIGATE again %s s after %s (spec <= %.2f s%s)' %
+                      ('%.3f' % rec if rec is not None else 'never', r.get('recover_from', 'data returned'),
+                       r['recover_s'], ' + %.3f s the platform stalled in it' % stalled if stalled else ''))
             what = 'ip link ' + r['recover_from'] if 'recover_from' in r else 'data returned'
             row.measured.append('DEGRADED %.3f s after the fault (%d ticks published), NAVIGATE %s s after %s' %
                                 (ticks[i0]['t'] - tf, (i1 if i1 is not None else len(ticks)) - i0,
@@ -300,8 +304,12 @@ def check_row(r, camp, d, dbc, probe):
                 # A tick with no sample on the bus since the one before it has
                 # nothing to estimate from (the sensor, in the same guest, was
                 # held up): it may publish no valid estimate, every other must.
+                # Ticks skipped by slips (each judged against the stall probe
+                # above) have nothing to publish.
                 resumed = [k for k in ticks if t_from + 0.5 < k['t'] <= gyro[-1][0]]
-                periods = int((gyro[-1][0] - t_from - 0.5) / camp['period_s'])
+                before = [k for k in ticks if k['t'] <= t_from + 0.5]
+                skipped = resumed[-1]['counters']['Slips'] - before[-1]['counters']['Slips'] if resumed and before else 0
+                periods = int((gyro[-1][0] - t_from - 0.5) / camp['period_s']) - skipped
                 starved = [k for i, k in enumerate(ticks) if k in resumed and i > 0 and
                            not any(ticks[i - 1]['t'] < t <= k['t'] for t, _ in gyro)]
                 invalid = [k for k in resumed if k['sigma']['EstimateValid'] != 1]
@@ -309,9 +317,10 @@ def check_row(r, camp, d, dbc, probe):
                           all(k['status']['Mode'] == NAVIGATE for k in resumed) and
                           all(k in starved for k in invalid),
                           'publishing resumed after ip link %s: %d ticks in the %d periods from 0.5 s after it to the '
-                          'last sample (>= 80 %%, >= 12 periods), all NAVIGATE, all valid estimates but %d tick(s) '
+                          'last sample, less %d slipped (>= 80 %%, >= 12 periods), all NAVIGATE, all '
+                          'valid estimates but %d tick(s) '
                           'without a new sample (%d unexplained)' %
-                          (r['recover_from'], len(resumed), periods, len(invalid),
+                          (r['recover_from'], len(resumed), periods, skipped, len(invalid),
                            len([k for k in invalid if k not in starved])))
             end = i1 if i1 is not None else len(ticks)
             other = [k['status']['Mode'] for k in flight if not ticks[i0]['t'] <= k['t'] < ticks[end - 1]['t'] + 0.001]
@@ -350,6 +359,11 @@ def check(a):
     print('INFO stall probe beside the campaign: %d late wake-ups, %.1f s stalled in all, longest %.1f ms' %
           (len(probe.spikes), sum(b - a_ for a_, b in probe.stalls), probe.max_s * 1e3))
     results = [check_row(r, camp, os.path.join(a.out, r['id']), dbc, probe) for r in rows]
+    # A CI log keeps the head and the tail of a long output: the failed checks
+    # and their evidence come first, then every check.
+    for res in results:
+        if not res.ok:
+            print('\n'.join(l for l in res.lines if not l.startswith('PASS ')))
     for res in results:
         print('\n'.join(res.lines))
     md = ['| # | fault | injected | specified reaction | measured | |', '|---|---|---|---|---|---|']
@@ -364,6 +378,9 @@ def check(a):
     failed = [r['id'] for r, res in zip(rows, results) if not res.ok]
     print('fault campaign: %d of %d rows passed%s' % (len(rows) - len(failed), len(rows),
                                                         '; failed: ' + ' '.join(failed) if failed else ''))
+    for r, res in zip(rows, results):
+        if not res.ok:
+            print('\n'.join(l for l in res.lines if l.startswith('FAIL ')))
     return 1 if failed else 0
 
 
