@@ -458,7 +458,7 @@ def main():
     write_report(a.run, d, run.figures(), (sh['WatchdogUSec'], sh['RestartUSec'], sh['TimeoutAbortUSec'], lim['wdsig']))
     c = Checks()
     globals()['topic_' + a.topic](c, d, run, lim)
-    print('%s: %d check(s) failed' % (a.topic, c.failed) if c.failed else '%s: all checks passed' % a.topic)
+    c.summary(a.topic)
     return 1 if c.failed else 0
 
 

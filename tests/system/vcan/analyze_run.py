@@ -79,10 +79,17 @@ def pct(v, p):
     return v[min(len(v) - 1, int(round(p * (len(v) - 1))))]
 
 class Checks:
-    def __init__(self): self.failed = 0
+    """One PASS/FAIL line per check; the failed ones again by summary() (a CI
+    log keeps the head and the tail of a long output)."""
+    def __init__(self): self.failed, self.fail_lines = 0, []
     def check(self, ok, what):
         print(('PASS ' if ok else 'FAIL ') + what)
-        if not ok: self.failed += 1
+        if not ok:
+            self.failed += 1
+            self.fail_lines.append('FAIL ' + what)
+    def summary(self, name):
+        print('\n'.join(self.fail_lines + ['%s: %d check(s) failed' % (name, self.failed)]) if self.failed
+              else '%s: all checks passed' % name)
 
 def final_counters(path, prefix):
     for line in open(path):
@@ -416,7 +423,7 @@ def main():
 
     if a.replay_frames:
         replay_check(c, dbc, a.out + '/run.log', a.replay_frames, a.replay_report, gyro_t)
-    print('%s: %d check(s) failed' % (a.scenario, c.failed) if c.failed else '%s: all checks passed' % a.scenario)
+    c.summary(a.scenario)
     return 1 if c.failed else 0
 
 if __name__ == '__main__':

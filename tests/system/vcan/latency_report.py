@@ -206,6 +206,8 @@ def main():
               (cp50[0] if cp50 else '?', cp50[1] if cp50 else '?', '; '.join(caught) or 'none'))
         for ok, what in injected_flagged(a.control, a.dbc):
             check(ok, what)
+    if fails:  # again at the end: a CI log keeps the head and the tail of a long output
+        print('\n'.join('FAIL ' + w for w in fails))
     return 1 if fails else 0
 
 

@@ -159,7 +159,7 @@ def check(a):
     c.check(all(x <= 0.3 for x in rec), 'NAVIGATE again after each: max %.3f s after the data returned (<= 0.3 s)' % max(rec, default=0))
     c.check(not unexpl, 'DEGRADED entries %d: %d at the long silences, the rest at the end or beside a platform stall >= %.0f ms (unexplained: %d)' %
             (len(entries), len(rec), ps.OTHER_ALLOW_S * 1e3, len(unexpl)))
-    print('soak: %d check(s) failed' % c.failed if c.failed else 'soak: all checks passed')
+    c.summary('soak')
     return 1 if c.failed else 0
 
 
