@@ -259,9 +259,19 @@ def check_row(r, camp, d, dbc, probe):
             ran = dc + 16 * round(((ka['t'] - kb['t']) / P - skipped - dc) / 16)
             outage = ran - 1 + skipped
             if skipped and platform['slips'][1]: platform_slips = skipped
-    ok = lost <= outage <= lost + platform_slips if isinstance(lost, int) else outage >= int(lost[2:])
-    spec = '%d (+ up to %d for the platform\'s slips in it)' % (lost, platform_slips) if platform_slips else lost
-    row.check(ok, 'estimate outage %d period(s) (spec %s samples lost)' % (outage, spec))
+    if isinstance(lost, int):
+        ok = lost <= outage <= lost + platform_slips
+        spec = '%d (+ up to %d for the platform\'s slips in it)' % (lost, platform_slips) if platform_slips else lost
+    else:
+        # An interface action: the samples lost are those missing on the bus
+        # (the longest gap between gyro frames across it), at least N of them
+        # (the action took effect). On a loaded host the guest's actions land
+        # late, each by its own amount: the gap is measured, not assumed.
+        gt = [g[0] for g in gyro if tf - 2.0 <= g[0] <= (t_after if t_after is not None else tf + 3.0)]
+        missing = max((round((b - a_) / P) - 1 for a_, b in zip(gt, gt[1:])), default=0)
+        ok = missing >= int(lost[2:]) and outage >= missing
+        spec = '>= the %d missing on the bus across it, and >= %s of them' % (missing, lost[2:])
+    row.check(ok, 'estimate outage %d period(s) (spec: samples lost %s)' % (outage, spec))
     if not ok:  # the evidence beside it, so a failed run is diagnosable from its log
         near = [g[0] - tf for g in gyro if -0.2 <= g[0] - tf <= (t_after - tf if t_after is not None else 0.2) + 0.05]
         row.lines.append('INFO %s: gyro frames at (s from the fault): %s' % (r['id'], ' '.join('%+.3f' % x for x in near)))

@@ -31,10 +31,10 @@ TOML
 run_row() {   # id pad dur faults actions
   local id=$1 pad=$2 dur=$3 faults=$4 actions=$5
   mkdir -p "$O/$id" && cd "$O/$id" || return 2
-  rm -f candump-*.log run.log fw.err sim.err fw.rc sim.rc events.txt vcan0_tx_packets.txt
+  rm -f candump-*.log candump.out run.log fw.err sim.err fw.rc sim.rc events.txt vcan0_tx_packets.txt
   : >events.txt
   # Protocol ids only (the flood's 0x555 stays out of the log, as in e2e flood).
-  candump -l any,100:7FF,210:7FC,300:7FF & local CD=$!
+  candump -l any,100:7FF,210:7FC,300:7FF >candump.out 2>&1 & local CD=$!
   local TX0 TX1
   read -r TX0 </sys/class/net/vcan0/statistics/tx_packets
   nap 0.3
