@@ -259,9 +259,24 @@ def check_row(r, camp, d, dbc, probe):
             ran = dc + 16 * round(((ka['t'] - kb['t']) / P - skipped - dc) / 16)
             outage = ran - 1 + skipped
             if skipped and platform['slips'][1]: platform_slips = skipped
+            # A tick inside it that had no new sample while the probe saw the
+            # guest stalled (the sensor, in the same guest, was held up too:
+            # its samples arrive in a burst after the stall) had nothing to
+            # estimate from: the platform's as well.
+            # Late, not missing: the next frame continues the sequence (an
+            # injected silence or gap does not).
+            def late_sample(i):
+                t0, t1 = ticks[i - 1]['t'], ticks[i]['t']
+                if any(t0 < t <= t1 for t, _ in gyro): return False
+                b = [d for t, d in gyro if t <= t0 and len(d) == 8]
+                n = [d for t, d in gyro if t > t1 and len(d) == 8]
+                return (bool(b) and bool(n) and (n[0][6] - b[-1][6]) % 256 == 1 and
+                        probe.covered(t0, t1) >= ps.OTHER_ALLOW_S)
+            platform_slips += sum(1 for i in range(ib + 1, ia) if late_sample(i))
     if isinstance(lost, int):
         ok = lost <= outage <= lost + platform_slips
-        spec = '%d (+ up to %d for the platform\'s slips in it)' % (lost, platform_slips) if platform_slips else lost
+        spec = ('%d (+ up to %d for the platform\'s slips and stalled sensor in it)' % (lost, platform_slips)
+                if platform_slips else lost)
     else:
         # An interface action: the samples lost are those missing on the bus
         # (the longest gap between gyro frames across it), at least N of them
