@@ -75,8 +75,10 @@ deviation(("paper-gyro", "p99"), 0.025,
           "vehicle. With 0.05 of P(quiet) moved at each event instead of 0.2, a quiet stay of 0.99999 meets "
           "0.020 on every stage and puts the settled NEES at 4.1, above the chi-square band; one of 0.99998 "
           "meets it on two stages and leaves sigma conservative on paper truth with the realistic gyro (NEES "
-          "2.58, below the band) (tests/sim_hal/app/event_tuning.sh). Checked: <= 0.025 with NEES inside the "
-          "chi-square band")
+          "2.58, below the band). Stickier manoeuvre models (turn 0.999, kick 0.998; quiet 0.99997, unmodelled "
+          "sigma 0.08, bias GM sigma 0.035) meet it (0.017-0.019) with both NEES in the band, but fail the gust "
+          "RMS check (0.0286 against 0.0282: a manoeuvre is left later) (tests/sim_hal/app/event_tuning.sh). "
+          "Checked: <= 0.025 with NEES inside the chi-square band")
 deviation(("dispersed", "nees-band"), (1.5, 6.0),
           "dispersed truth stages up to 3 s away from the programme's times (staging jitter): the settled NEES "
           "is about 3.6, above the 95 % band of the mean (about 3.3 at 200 runs) though honest; checked: inside "

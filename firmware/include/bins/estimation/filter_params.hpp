@@ -66,7 +66,9 @@ struct FlightFilterParams {
   // quiet stay of 0.99999 put the paper gyro's settled NEES at 4.1 (above the
   // chi-square band), 0.99995 at 2.39 (below), and stays from 0.99995 to
   // 0.99999 left paper truth with the realistic gyro below it (2.55-2.58);
-  // 0.2 moved and a stay of 0.999975: 3.08 and 2.82, inside.
+  // 0.2 moved and a stay of 0.999975: 3.08 and 2.82, inside. Turn/kick stays
+  // of 0.999/0.998 (with quiet 0.99997, unmodelled 0.08, bias GM 0.035) meet
+  // the 0.020 p99 and fail the gust RMS check (firmware/estimation/README.md).
   double turn_rate_noise_dps2 = 1.5e-4;      // gravity turn, slow programme deviations
   double kick_rate_noise_dps2 = 3e-3;        // pitch-over, roll programme, oscillations, tip-offs
   double quiet_stay_probability = 0.999975;  // a manoeuvre onset about every 1,600 s per axis
