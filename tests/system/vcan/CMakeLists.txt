@@ -48,6 +48,12 @@ set_tests_properties(vcan.latency_vs_cyclictest PROPERTIES LABELS "vcan" TIMEOUT
 # is flagged on a quiet or a busy platform (host-side, < 1 s).
 add_test(NAME platform_stalls.judge COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/platform_stalls_test.py)
 set_tests_properties(platform_stalls.judge PROPERTIES LABELS unit)
+# The fault campaign's platform allowances on synthetic evidence: a tick
+# starved by a guest stall (its sample late, in sequence) is the platform's,
+# one in an injected silence or without a stall is not; an interface row's
+# samples lost are those missing on the bus (host-side, < 1 s).
+add_test(NAME fault_campaign.judge COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fault_campaign_judge_test.py)
+set_tests_properties(fault_campaign.judge PROPERTIES LABELS unit)
 
 # Fault campaign (tests/system/vcan/fault_campaign.toml: one row per fault class, the
 # README's table): every row a short bins-fw + bins-gyro-sim run in ONE UML

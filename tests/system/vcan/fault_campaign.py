@@ -104,6 +104,27 @@ class Row:
         self.ok &= bool(ok)
 
 
+def late_sample(ticks, gyro, i, probe):
+    """Tick i had no sample since tick i-1 while the stall probe saw the guest
+    stalled (>= OTHER_ALLOW_S) in between, and the next frame continues the
+    gyro sequence: its sample came late (the sensor sim, in the same guest,
+    held up), it was not missing (an injected silence or gap skips sequence
+    numbers)."""
+    t0, t1 = ticks[i - 1]['t'], ticks[i]['t']
+    if any(t0 < t <= t1 for t, _ in gyro): return False
+    b = [d for t, d in gyro if t <= t0 and len(d) == 8]
+    n = [d for t, d in gyro if t > t1 and len(d) == 8]
+    return (bool(b) and bool(n) and (n[0][6] - b[-1][6]) % 256 == 1 and
+            probe.covered(t0, t1) >= ps.OTHER_ALLOW_S)
+
+
+def missing_on_bus(gyro, t_from, t_to, period_s):
+    """Samples missing on the bus in [t_from, t_to]: the longest gap between
+    consecutive gyro frames there, in periods, less one."""
+    gt = [t for t, _ in gyro if t_from <= t <= t_to]
+    return max((round((b - a) / period_s) - 1 for a, b in zip(gt, gt[1:])), default=0)
+
+
 def check_row(r, camp, d, dbc, probe):
     row = Row(r)
     ids = {n: m['id'] for n, m in dbc.items()}
@@ -263,16 +284,7 @@ def check_row(r, camp, d, dbc, probe):
             # guest stalled (the sensor, in the same guest, was held up too:
             # its samples arrive in a burst after the stall) had nothing to
             # estimate from: the platform's as well.
-            # Late, not missing: the next frame continues the sequence (an
-            # injected silence or gap does not).
-            def late_sample(i):
-                t0, t1 = ticks[i - 1]['t'], ticks[i]['t']
-                if any(t0 < t <= t1 for t, _ in gyro): return False
-                b = [d for t, d in gyro if t <= t0 and len(d) == 8]
-                n = [d for t, d in gyro if t > t1 and len(d) == 8]
-                return (bool(b) and bool(n) and (n[0][6] - b[-1][6]) % 256 == 1 and
-                        probe.covered(t0, t1) >= ps.OTHER_ALLOW_S)
-            platform_slips += sum(1 for i in range(ib + 1, ia) if late_sample(i))
+            platform_slips += sum(1 for i in range(ib + 1, ia) if late_sample(ticks, gyro, i, probe))
     if isinstance(lost, int):
         ok = lost <= outage <= lost + platform_slips
         spec = ('%d (+ up to %d for the platform\'s slips and stalled sensor in it)' % (lost, platform_slips)
@@ -282,8 +294,7 @@ def check_row(r, camp, d, dbc, probe):
         # (the longest gap between gyro frames across it), at least N of them
         # (the action took effect). On a loaded host the guest's actions land
         # late, each by its own amount: the gap is measured, not assumed.
-        gt = [g[0] for g in gyro if tf - 2.0 <= g[0] <= (t_after if t_after is not None else tf + 3.0)]
-        missing = max((round((b - a_) / P) - 1 for a_, b in zip(gt, gt[1:])), default=0)
+        missing = missing_on_bus(gyro, tf - 2.0, t_after if t_after is not None else tf + 3.0, P)
         ok = missing >= int(lost[2:]) and outage >= missing
         spec = '>= the %d missing on the bus across it, and >= %s of them' % (missing, lost[2:])
     row.check(ok, 'estimate outage %d period(s) (spec: samples lost %s)' % (outage, spec))
