@@ -46,8 +46,7 @@ print(f"  paper gyro: settled NEES {pg['nees']['mean']:.3f} band {pg['nees']['ba
       f"settled p99 per stage {p99}")
 print(f"  paper/adis: settled NEES {pa['nees']['mean']:.3f} band {pa['nees']['band95']}, RMS {pa['flight']['rms_dps']:.4f}")
 print(f"  gust/adis: RMS {gu['flight']['rms_dps']:.4f}, limit {lim:.4f}")
+in_band = lambda s: 'yes' if s['nees']['band95'][0] <= s['nees']['mean'] <= s['nees']['band95'][1] else 'no'
 print(f"  settled p99 <= 0.020: {'met' if max(p99) <= 0.020 else 'not met'}; NEES in band: paper gyro "
-      f"{'yes' if pg['nees']['band95'][0] <= pg['nees']['mean'] <= pg['nees']['band95'][1] else 'no'}, paper/adis "
-      f"{'yes' if pa['nees']['band95'][0] <= pa['nees']['mean'] <= pa['nees']['band95'][1] else 'no'}; "
-      f"gust check {'met' if gu['flight']['rms_dps'] <= lim else 'not met'}")
+      f"{in_band(pg)}, paper/adis {in_band(pa)}; gust check {'met' if gu['flight']['rms_dps'] <= lim else 'not met'}")
 EOF

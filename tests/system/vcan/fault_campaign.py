@@ -104,14 +104,19 @@ class Row:
         self.ok &= bool(ok)
 
 
+def no_new_sample(ticks, gyro, i):
+    """No gyro frame on the bus between tick i-1 and tick i."""
+    return not any(ticks[i - 1]['t'] < t <= ticks[i]['t'] for t, _ in gyro)
+
+
 def late_sample(ticks, gyro, i, probe):
     """Tick i had no sample since tick i-1 while the stall probe saw the guest
     stalled (>= OTHER_ALLOW_S) in between, and the next frame continues the
     gyro sequence: its sample came late (the sensor sim, in the same guest,
     held up), it was not missing (an injected silence or gap skips sequence
     numbers)."""
+    if not no_new_sample(ticks, gyro, i): return False
     t0, t1 = ticks[i - 1]['t'], ticks[i]['t']
-    if any(t0 < t <= t1 for t, _ in gyro): return False
     b = [d for t, d in gyro if t <= t0 and len(d) == 8]
     n = [d for t, d in gyro if t > t1 and len(d) == 8]
     return (bool(b) and bool(n) and (n[0][6] - b[-1][6]) % 256 == 1 and
@@ -346,8 +351,7 @@ def check_row(r, camp, d, dbc, probe):
                 before = [k for k in ticks if k['t'] <= t_from + 0.5]
                 skipped = resumed[-1]['counters']['Slips'] - before[-1]['counters']['Slips'] if resumed and before else 0
                 periods = int((gyro[-1][0] - t_from - 0.5) / camp['period_s']) - skipped
-                starved = [k for i, k in enumerate(ticks) if k in resumed and i > 0 and
-                           not any(ticks[i - 1]['t'] < t <= k['t'] for t, _ in gyro)]
+                starved = [k for i, k in enumerate(ticks) if k in resumed and i > 0 and no_new_sample(ticks, gyro, i)]
                 invalid = [k for k in resumed if k['sigma']['EstimateValid'] != 1]
                 row.check(periods >= 12 and len(resumed) >= 0.8 * periods and
                           all(k['status']['Mode'] == NAVIGATE for k in resumed) and

@@ -34,6 +34,7 @@ import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import analyze_run as ar  # noqa: E402  (DBC parser, log reader, Checks)
 import platform_stalls as ps  # noqa: E402
 
 
@@ -127,7 +128,6 @@ def judge(out, ticks, max_ratio, hard_ratio):
 
 def injected_flagged(out, dbc_path):
     """[(ok, text)]: the slip judge on the control run's log and stall probe."""
-    import analyze_run as ar
     dbc = ar.parse_dbc(dbc_path)
     ST, CN = dbc['BinsStatus'], dbc['BinsCounters']
     ticks, cur = [], None
@@ -180,12 +180,8 @@ def main():
     ap.add_argument('--control-ticks', type=int, default=300)
     ap.add_argument('--dbc', help='bins.dbc (for the control run\'s slip judge)')
     a = ap.parse_args()
-    fails = []
-
-    def check(ok, what):
-        print(('PASS ' if ok else 'FAIL ') + what)
-        if not ok:
-            fails.append(what)
+    c = ar.Checks()
+    check = c.check
 
     res, lines, _ = judge(a.out, a.ticks, a.max_ratio, a.hard_ratio)
     for ok, what in res:
@@ -206,9 +202,8 @@ def main():
               (cp50[0] if cp50 else '?', cp50[1] if cp50 else '?', '; '.join(caught) or 'none'))
         for ok, what in injected_flagged(a.control, a.dbc):
             check(ok, what)
-    if fails:  # again at the end: a CI log keeps the head and the tail of a long output
-        print('\n'.join('FAIL ' + w for w in fails))
-    return 1 if fails else 0
+    c.summary('latency')
+    return 1 if c.failed else 0
 
 
 if __name__ == '__main__':
